@@ -1,0 +1,1 @@
+# Benchmarks: see bench_dem.cpp

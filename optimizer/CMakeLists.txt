@@ -1,0 +1,1 @@
+# The NLopt outer loop lands with the optimizer issue.

@@ -1,0 +1,87 @@
+#pragma once
+// The contact laws, as small policy types the step is instantiated with, so that a scene pays
+// only for the law it uses. Both share the tangential spring with its Coulomb slider
+// (paper Eq. 2); they differ in how the stiffnesses depend on the overlap.
+//
+// Conventions: n is the unit normal pointing from the other body towards this ball, overlap > 0,
+// v_rel the velocity of this ball's surface relative to the other body's at the contact point
+// (so v_rel . n < 0 while approaching). The force returned acts on this ball.
+#include <cmath>
+
+#include "dem/contact_params.h"
+#include "dem/vec3.h"
+
+namespace millopt::dem {
+
+struct Stiffness {
+  double kn;     // normal force per overlap: F_n,spring = kn * overlap  [N/m]
+  double kt;     // tangential spring [N/m]
+  double eta_n;  // normal dashpot [N s/m]
+  double eta_t;  // tangential dashpot [N s/m]
+};
+
+// "voigt": paper Eq. 1-2 with constant K_n from Eq. 3-4, K_t from Eq. 8, eta from Eq. 9
+// (eta = 2 zeta sqrt(m* K) with m* the reduced mass for ball-ball, the ball mass for ball-wall).
+struct LinearVoigt {
+  static constexpr ContactLaw kind = ContactLaw::linear_voigt;
+  static Stiffness stiffness(const ContactParams& p, double /*overlap*/, double m_eff, double r_eff) {
+    const double kn = p.hertz_coefficient * std::sqrt(r_eff);
+    const double kt = kn * p.tangential_ratio;
+    return {kn, kt, 2.0 * p.damping_ratio * std::sqrt(m_eff * kn), 2.0 * p.damping_ratio * std::sqrt(m_eff * kt)};
+  }
+};
+
+// "hertz-mindlin": F_n = K_n delta^(3/2) with K_n from Eq. 3-4, k_t = 8 G* sqrt(R* delta), dashpots
+// 2 zeta sqrt(m* S) on the tangent stiffnesses S_n = 3/2 K_n sqrt(delta), S_t = k_t (the LIGGGHTS
+// form with zeta = sqrt(5/6) |beta(e)| replaced by the exact inversion in restitution.h).
+struct HertzMindlin {
+  static constexpr ContactLaw kind = ContactLaw::hertz_mindlin;
+  static Stiffness stiffness(const ContactParams& p, double overlap, double m_eff, double r_eff) {
+    const double a = std::sqrt(r_eff * overlap);  // contact radius
+    const double kn = p.hertz_coefficient * a;  // secant: K_n sqrt(delta), K_n = 4/3 E* sqrt(R*)
+    const double kt = p.mindlin_coefficient * a;
+    const double sn = 1.5 * kn;
+    return {kn, kt, 2.0 * p.damping_ratio * std::sqrt(m_eff * sn), 2.0 * p.damping_ratio * std::sqrt(m_eff * kt)};
+  }
+};
+
+struct ContactForce {
+  Vec3 force;          // total force on this ball [N]
+  Vec3 tangential;     // its tangential part [N] (for the torque)
+  double normal;       // normal magnitude after the no-tension clamp [N]
+  bool clamped;        // the dashpot would have pulled: force set to zero
+};
+
+// One contact: normal spring-dashpot without tension, tangential spring-dashpot on the
+// accumulated displacement `spring` (u_t + r phi of Eq. 2), rotated into the current tangent
+// plane, capped by the Coulomb slider. Updates `spring` in place.
+template <class Law>
+inline ContactForce contact_force(const ContactParams& p, const Vec3& n, double overlap, const Vec3& v_rel,
+                                  double m_eff, double r_eff, double dt, Vec3& spring) {
+  const Stiffness s = Law::stiffness(p, overlap, m_eff, r_eff);
+  const double vn = v_rel.dot(n);
+  double fn = s.kn * overlap - s.eta_n * vn;
+  const bool clamped = fn < 0.0;
+  if (clamped) fn = 0.0;
+
+  const Vec3 vt = v_rel - vn * n;
+  // Rotate the stored displacement into the current tangent plane, keeping its length.
+  const double len2 = spring.squaredNorm();
+  if (len2 > 0.0) {
+    spring -= spring.dot(n) * n;
+    const double new2 = spring.squaredNorm();
+    if (new2 > 0.0) spring *= std::sqrt(len2 / new2);
+  }
+  spring += vt * dt;
+  Vec3 ft = -s.kt * spring - s.eta_t * vt;
+  const double ft2 = ft.squaredNorm();
+  const double cap = p.friction * fn;
+  if (ft2 > cap * cap) {
+    // Sliding: the slider carries mu F_n and the spring is reset to match it.
+    ft *= cap / std::sqrt(ft2);
+    spring = s.kt > 0.0 ? Vec3(-ft / s.kt) : Vec3::Zero();
+  }
+  return {fn * n + ft, ft, fn, clamped};
+}
+
+}  // namespace millopt::dem

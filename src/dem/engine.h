@@ -1,0 +1,260 @@
+#pragma once
+// The DEM step, instantiated once per (contact law, boundary, impact sink) so that a scene runs
+// only the code it needs. One step, in named stages:
+//
+//   1. kick-drift   v += dt/2 a, omega += dt/2 alpha, x += dt v   (velocity Verlet, first half)
+//   2. neighbours   rebuild the Verlet list when a ball moved more than skin/2
+//   3. pair forces  ball-ball contacts over the half list, into per-thread accumulators
+//   4. finish       sum accumulators in thread order, add gravity and boundary forces, and kick
+//                   v += dt/2 a, omega += dt/2 alpha               (velocity Verlet, second half)
+//
+// Velocity Verlet is second order and symplectic for the springs, so energy does not drift in
+// long runs. The dashpots and the slider see the half-step velocity, as in LAMMPS and LIGGGHTS.
+// That lag is not what limits accuracy: a contact starts at a random phase within a step, and
+// the dashpot force switches on with it, a first-order error that no smoother velocity estimate
+// removes (restitution_test measures it; a full-step velocity predictor was tried and gained
+// nothing). Spheres need no orientation: the angular velocity alone enters the kinematics.
+//
+// Threads work on fixed contiguous particle ranges ("logical threads"), each writing only its
+// own accumulator; the accumulators are summed in thread order. The same input and logical thread
+// count therefore give bit-identical results, however OpenMP schedules the work.
+#include <omp.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <stdexcept>
+#include <vector>
+
+#include "dem/contact_law.h"
+#include "dem/impact_sink.h"
+#include "dem/neighbor_list.h"
+#include "dem/numerical_failure.h"
+#include "dem/particles.h"
+
+namespace millopt::dem {
+
+struct EngineSettings {
+  double time_step = 1e-5;              // [s]
+  Vec3 gravity = Vec3(0.0, -9.81, 0.0);  // [m/s^2]
+  double skin = 0.0;                    // neighbour-list skin [m]; 0 = 0.1 x largest ball diameter
+  int threads = 1;                      // logical threads (fixes the summation order)
+};
+
+// Wall time spent in each stage [s], summed over the steps taken.
+struct StageTimes {
+  double integrate = 0.0, neighbours = 0.0, pair_forces = 0.0, finish = 0.0;
+  double total() const { return integrate + neighbours + pair_forces + finish; }
+};
+
+template <class Law, class Boundary, class Sink>
+class Engine {
+ public:
+  Engine(const EngineSettings& settings, const ContactParams& ball_ball, Particles& particles, Boundary& boundary,
+         Sink& sink)
+      : settings_(checked(settings, particles)), ball_ball_(ball_ball), p_(particles), boundary_(boundary),
+        sink_(sink), list_(settings_.skin, settings_.threads), acc_(settings_.threads),
+        clamps_(settings_.threads, 0), max_overlap_(settings_.threads, 0.0) {}
+
+  // Advances `steps` steps. Throws NumericalFailure on a non-finite state or a ball that left
+  // the boundary; the state is then the one of the failing step.
+  void run(long steps) {
+    if (!initialised_) {
+      rebuild();
+      evaluate_forces(false);
+      initialised_ = true;
+    }
+    for (long s = 0; s < steps; ++s) {
+      double t0 = omp_get_wtime();
+      time_ += settings_.time_step;
+      ++step_;
+      const double moved = kick_drift();
+      double t1 = omp_get_wtime();
+      times_.integrate += t1 - t0;
+      if (moved > 0.5 * list_.skin()) rebuild();
+      double t2 = omp_get_wtime();
+      times_.neighbours += t2 - t1;
+      evaluate_forces(true);
+    }
+  }
+
+  double time() const { return time_; }
+  long step_count() const { return step_; }
+  const EngineSettings& settings() const { return settings_; }
+  const NeighborList& neighbours() const { return list_; }
+  const StageTimes& stage_times() const { return times_; }
+  // Damped contacts whose force would have been tensile, set to zero instead.
+  long tensile_clamps() const { long c = 0; for (long v : clamps_) c += v; return c; }
+  // Largest ball-ball overlap seen, relative to the smaller radius.
+  double max_overlap_ratio() const { return *std::max_element(max_overlap_.begin(), max_overlap_.end()); }
+  // Contacts (touching pairs) in the current list.
+  std::size_t touching_pairs() const {
+    std::size_t c = 0;
+    for (auto f : list_.touching) c += f;
+    return c;
+  }
+
+ private:
+  struct Accumulator { std::vector<double> fx, fy, fz, tx, ty, tz; };
+
+  static EngineSettings checked(EngineSettings s, const Particles& p) {
+    if (!(s.time_step > 0.0) || !std::isfinite(s.time_step))
+      throw std::invalid_argument("time step must be positive and finite, in s");
+    if (!s.gravity.allFinite()) throw std::invalid_argument("gravity must be finite");
+    if (s.threads < 1) throw std::invalid_argument("thread count must be at least 1");
+    if (p.size() == 0) throw std::invalid_argument("a simulation needs at least one particle");
+    if (s.skin == 0.0) s.skin = 0.2 * p.max_radius();
+    return s;
+  }
+
+  void rebuild() {
+    list_.build(p_, [this](const std::vector<std::uint32_t>& order) { boundary_.permute(order); });
+    for (auto& a : acc_)
+      for (auto* v : {&a.fx, &a.fy, &a.fz, &a.tx, &a.ty, &a.tz}) v->resize(p_.size());
+  }
+
+  // Stage 1. Returns the largest displacement since the last neighbour build.
+  double kick_drift() {
+    const double dt = settings_.time_step, half = 0.5 * dt;
+    double worst = 0.0;
+    const int T = settings_.threads;
+#pragma omp parallel num_threads(T)
+    for (int t = omp_get_thread_num(); t < T; t += omp_get_num_threads()) {
+      for (std::size_t i = list_.range_begin(t); i < list_.range_end(t); ++i) {
+        const double im = p_.inv_mass[i], ii = p_.inv_inertia[i];
+        p_.vx[i] += half * p_.fx[i] * im; p_.vy[i] += half * p_.fy[i] * im; p_.vz[i] += half * p_.fz[i] * im;
+        p_.wx[i] += half * p_.tx[i] * ii; p_.wy[i] += half * p_.ty[i] * ii; p_.wz[i] += half * p_.tz[i] * ii;
+        p_.x[i] += dt * p_.vx[i]; p_.y[i] += dt * p_.vy[i]; p_.z[i] += dt * p_.vz[i];
+      }
+    }
+    worst = list_.max_displacement(p_);
+    if (!std::isfinite(worst)) fail_first_nonfinite();
+    return worst;
+  }
+
+  // Stages 3 and 4.
+  void evaluate_forces(bool kick) {
+    const double t0 = omp_get_wtime();
+    boundary_.begin_force_evaluation(time_);
+    const int T = settings_.threads;
+#pragma omp parallel num_threads(T)
+    for (int t = omp_get_thread_num(); t < T; t += omp_get_num_threads()) pair_forces(t);
+    const double t1 = omp_get_wtime();
+    escaped_.assign(T, invalid);
+#pragma omp parallel num_threads(T)
+    for (int t = omp_get_thread_num(); t < T; t += omp_get_num_threads()) finish(t, kick);
+    times_.pair_forces += t1 - t0;
+    times_.finish += omp_get_wtime() - t1;
+    for (int t = 0; t < T; ++t)
+      if (escaped_[t] != invalid) fail_escaped(escaped_[t]);
+  }
+
+  void pair_forces(int t) {
+    Accumulator& a = acc_[t];
+    const std::size_t lo = list_.range_begin(t), hi = list_.range_end(t), span_end = list_.touch_end(t);
+    for (auto* v : {&a.fx, &a.fy, &a.fz, &a.tx, &a.ty, &a.tz}) std::fill(v->begin() + lo, v->begin() + span_end, 0.0);
+    const double dt = settings_.time_step;
+    long clamps = 0;
+    double worst_overlap = max_overlap_[t];
+    for (std::size_t i = lo; i < hi; ++i) {
+      const Vec3 xi(p_.x[i], p_.y[i], p_.z[i]), vi(p_.vx[i], p_.vy[i], p_.vz[i]), wi(p_.wx[i], p_.wy[i], p_.wz[i]);
+      const double ri = p_.radius[i], mi = p_.mass[i];
+      Vec3 fi = Vec3::Zero(), ti = Vec3::Zero();
+      for (std::uint32_t k = list_.begin(i); k < list_.end(i); ++k) {
+        const std::uint32_t j = list_.partner[k];
+        const Vec3 d(xi.x() - p_.x[j], xi.y() - p_.y[j], xi.z() - p_.z[j]);
+        const double rj = p_.radius[j], rsum = ri + rj, dist2 = d.squaredNorm();
+        if (dist2 >= rsum * rsum) {
+          if (list_.touching[k]) {
+            list_.touching[k] = 0;
+            list_.spring_x[k] = list_.spring_y[k] = list_.spring_z[k] = 0.0;
+          }
+          continue;
+        }
+        const double dist = std::sqrt(dist2);
+        const Vec3 n = d / dist;  // from j towards i
+        const double overlap = rsum - dist;
+        const Vec3 wj(p_.wx[j], p_.wy[j], p_.wz[j]);
+        const Vec3 v_rel = vi - Vec3(p_.vx[j], p_.vy[j], p_.vz[j]) - (ri * wi + rj * wj).cross(n);
+        const double mj = p_.mass[j], m_eff = mi * mj / (mi + mj), r_eff = ri * rj / rsum;
+        if (!list_.touching[k]) {
+          list_.touching[k] = 1;
+          // Impact mass 2 m*: the ball mass m of paper Eq. 10 for equal balls.
+          sink_.on_impact(t, ContactKind::ball_ball, 2.0 * m_eff, v_rel.dot(n), v_rel.norm());
+        }
+        Vec3 spring(list_.spring_x[k], list_.spring_y[k], list_.spring_z[k]);
+        const ContactForce cf = contact_force<Law>(ball_ball_, n, overlap, v_rel, m_eff, r_eff, dt, spring);
+        list_.spring_x[k] = spring.x(); list_.spring_y[k] = spring.y(); list_.spring_z[k] = spring.z();
+        clamps += cf.clamped;
+        worst_overlap = std::max(worst_overlap, overlap / std::min(ri, rj));
+        const Vec3 c = n.cross(cf.tangential);
+        fi += cf.force;
+        ti -= ri * c;
+        a.fx[j] -= cf.force.x(); a.fy[j] -= cf.force.y(); a.fz[j] -= cf.force.z();
+        a.tx[j] -= rj * c.x(); a.ty[j] -= rj * c.y(); a.tz[j] -= rj * c.z();
+      }
+      a.fx[i] += fi.x(); a.fy[i] += fi.y(); a.fz[i] += fi.z();
+      a.tx[i] += ti.x(); a.ty[i] += ti.y(); a.tz[i] += ti.z();
+    }
+    clamps_[t] += clamps;
+    max_overlap_[t] = worst_overlap;
+  }
+
+  void finish(int t, bool kick) {
+    const double half = 0.5 * settings_.time_step;
+    const Vec3 g = settings_.gravity;
+    for (std::size_t i = list_.range_begin(t); i < list_.range_end(t); ++i) {
+      Vec3 f = p_.mass[i] * g, tq = Vec3::Zero();
+      for (int s = 0; s <= t; ++s) {  // only threads s <= t reach below range_end(t); fixed order
+        if (i >= list_.touch_end(s)) continue;
+        const Accumulator& a = acc_[s];
+        f += Vec3(a.fx[i], a.fy[i], a.fz[i]);
+        tq += Vec3(a.tx[i], a.ty[i], a.tz[i]);
+      }
+      if (!boundary_.template add_forces<Law>(i, p_, settings_.time_step, f, tq, t, sink_)) {
+        if (escaped_[t] == invalid) escaped_[t] = i;
+      }
+      p_.fx[i] = f.x(); p_.fy[i] = f.y(); p_.fz[i] = f.z();
+      p_.tx[i] = tq.x(); p_.ty[i] = tq.y(); p_.tz[i] = tq.z();
+      if (kick) {
+        const double im = p_.inv_mass[i], ii = p_.inv_inertia[i];
+        p_.vx[i] += half * f.x() * im; p_.vy[i] += half * f.y() * im; p_.vz[i] += half * f.z() * im;
+        p_.wx[i] += half * tq.x() * ii; p_.wy[i] += half * tq.y() * ii; p_.wz[i] += half * tq.z() * ii;
+      }
+    }
+  }
+
+  [[noreturn]] void fail_first_nonfinite() {
+    for (std::size_t i = 0; i < p_.size(); ++i) {
+      const bool bad_x = !std::isfinite(p_.x[i] + p_.y[i] + p_.z[i]);
+      if (bad_x || !std::isfinite(p_.vx[i] + p_.vy[i] + p_.vz[i] + p_.wx[i] + p_.wy[i] + p_.wz[i]))
+        throw NumericalFailure({step_, time_, p_.id[i], bad_x ? "position" : "velocity",
+                                "non-finite value: the explicit integration became unstable",
+                                "reduce run.time_step (use \"auto\") or check the contact stiffness"});
+    }
+    throw NumericalFailure({step_, time_, 0, "displacement", "non-finite displacement", "reduce run.time_step"});
+  }
+
+  [[noreturn]] void fail_escaped(std::size_t i) {
+    throw NumericalFailure({step_, time_, p_.id[i], "position", boundary_.escape_cause(),
+                            "reduce run.time_step, or check the wall stiffness and the ball speed"});
+  }
+
+  static constexpr std::size_t invalid = static_cast<std::size_t>(-1);
+  const EngineSettings settings_;
+  const ContactParams ball_ball_;
+  Particles& p_;
+  Boundary& boundary_;
+  Sink& sink_;
+  NeighborList list_;
+  std::vector<Accumulator> acc_;
+  std::vector<long> clamps_;
+  std::vector<double> max_overlap_;
+  std::vector<std::size_t> escaped_;
+  StageTimes times_;
+  double time_ = 0.0;
+  long step_ = 0;
+  bool initialised_ = false;
+};
+
+}  // namespace millopt::dem

@@ -1,0 +1,173 @@
+#include "dem/neighbor_list.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <tuple>
+
+namespace millopt::dem {
+
+NeighborList::NeighborList(double skin, int threads) : skin_(skin), threads_(threads) {
+  if (!(skin > 0.0) || !std::isfinite(skin)) throw std::invalid_argument("neighbour skin must be positive, in m");
+  if (threads < 1) throw std::invalid_argument("thread count must be at least 1");
+}
+
+double NeighborList::max_displacement(const Particles& p) const {
+  if (ref_x_.size() != p.size()) return INFINITY;
+  double worst = 0.0;
+  bool finite = true;  // std::max would silently drop a NaN
+  const std::size_t n = p.size();
+#pragma omp parallel for reduction(max : worst) reduction(&& : finite) schedule(static) num_threads(threads_)
+  for (std::size_t i = 0; i < n; ++i) {
+    const double dx = p.x[i] - ref_x_[i], dy = p.y[i] - ref_y_[i], dz = p.z[i] - ref_z_[i];
+    const double d2 = dx * dx + dy * dy + dz * dz;
+    finite = finite && std::isfinite(d2);
+    worst = std::max(worst, d2);
+  }
+  return finite ? std::sqrt(worst) : NAN;
+}
+
+bool NeighborList::needs_rebuild(const Particles& p) const { return max_displacement(p) > 0.5 * skin_; }
+
+void NeighborList::sort_into_cells(Particles& p, std::vector<std::uint32_t>& order) {
+  const std::size_t n = p.size();
+  cell_size_ = 2.0 * p.max_radius() + skin_;
+  double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+  const std::vector<double>* coord[3] = {&p.x, &p.y, &p.z};
+  for (int k = 0; k < 3; ++k)
+    for (std::size_t i = 0; i < n; ++i) {
+      lo[k] = std::min(lo[k], (*coord[k])[i]);
+      hi[k] = std::max(hi[k], (*coord[k])[i]);
+    }
+  std::size_t total = 1;
+  for (int k = 0; k < 3; ++k) {
+    origin_[k] = lo[k];
+    const double span = hi[k] - lo[k];
+    if (!std::isfinite(span)) throw std::runtime_error("non-finite particle position in neighbour search");
+    // Cap the grid at 2^21 cells per axis product; a sparse, huge box just gets bigger cells.
+    dims_[k] = std::max(1, static_cast<int>(std::min(span / cell_size_, 4096.0)) + 1);
+    total *= static_cast<std::size_t>(dims_[k]);
+  }
+  if (total > (std::size_t{1} << 24)) throw std::runtime_error("neighbour grid too large: particles spread too far");
+  const double inv = 1.0 / cell_size_;
+  cell_of_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    int c[3];
+    for (int k = 0; k < 3; ++k)
+      c[k] = std::min(dims_[k] - 1, static_cast<int>(((*coord[k])[i] - origin_[k]) * inv));
+    cell_of_[i] = static_cast<std::uint32_t>((c[2] * dims_[1] + c[1]) * dims_[0] + c[0]);
+  }
+  // Counting sort by cell: stable, so the order is a pure function of the positions.
+  cell_start_.assign(total + 1, 0);
+  for (std::size_t i = 0; i < n; ++i) ++cell_start_[cell_of_[i] + 1];
+  for (std::size_t c = 0; c < total; ++c) cell_start_[c + 1] += cell_start_[c];
+  order.resize(n);
+  std::vector<std::uint32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
+  for (std::size_t i = 0; i < n; ++i) order[fill[cell_of_[i]]++] = static_cast<std::uint32_t>(i);
+  p.permute(order);
+  std::vector<std::uint32_t> sorted_cell(n);
+  for (std::size_t k = 0; k < n; ++k) sorted_cell[k] = cell_of_[order[k]];
+  cell_of_.swap(sorted_cell);
+}
+
+void NeighborList::list_pairs(const Particles& p) {
+  const std::size_t n = p.size();
+  std::vector<std::uint32_t> count(n + 1, 0);
+  auto visit = [&](std::size_t i, auto&& emit) {
+    const std::uint32_t c = cell_of_[i];
+    const int cx = static_cast<int>(c % dims_[0]);
+    const int cy = static_cast<int>((c / dims_[0]) % dims_[1]);
+    const int cz = static_cast<int>(c / (dims_[0] * dims_[1]));
+    for (int z = std::max(0, cz - 1); z <= std::min(dims_[2] - 1, cz + 1); ++z)
+      for (int y = std::max(0, cy - 1); y <= std::min(dims_[1] - 1, cy + 1); ++y) {
+        const std::size_t row = (static_cast<std::size_t>(z) * dims_[1] + y) * dims_[0];
+        const std::size_t first = row + std::max(0, cx - 1), last = row + std::min(dims_[0] - 1, cx + 1);
+        // Cells of one row are contiguous, and so are their particles.
+        for (std::uint32_t j = std::max<std::uint32_t>(cell_start_[first], static_cast<std::uint32_t>(i + 1));
+             j < cell_start_[last + 1]; ++j) {
+          const double dx = p.x[i] - p.x[j], dy = p.y[i] - p.y[j], dz = p.z[i] - p.z[j];
+          const double cut = p.radius[i] + p.radius[j] + skin_;
+          if (dx * dx + dy * dy + dz * dz < cut * cut) emit(j);
+        }
+      }
+  };
+#pragma omp parallel for schedule(static) num_threads(threads_)
+  for (std::size_t i = 0; i < n; ++i) {
+    std::uint32_t k = 0;
+    visit(i, [&](std::uint32_t) { ++k; });
+    count[i + 1] = k;
+  }
+  offsets_.assign(n + 1, 0);
+  for (std::size_t i = 0; i < n; ++i) offsets_[i + 1] = offsets_[i] + count[i + 1];
+  partner.resize(offsets_[n]);
+#pragma omp parallel for schedule(static) num_threads(threads_)
+  for (std::size_t i = 0; i < n; ++i) {
+    std::uint32_t k = offsets_[i];
+    visit(i, [&](std::uint32_t j) { partner[k++] = j; });
+  }
+}
+
+void NeighborList::split_ranges(std::size_t n) {
+  range_.assign(threads_ + 1, n);
+  touch_end_.assign(threads_, 0);
+  range_[0] = 0;
+  // Equal shares of the work, counted as pairs plus one per particle (the wall loop).
+  const double total = static_cast<double>(offsets_[n]) + static_cast<double>(n);
+  std::size_t i = 0;
+  for (int t = 1; t < threads_; ++t) {
+    const double target = total * t / threads_;  // NOLINT
+    while (i < n && static_cast<double>(offsets_[i] + i) < target) ++i;
+    range_[t] = i;
+  }
+  for (int t = 0; t < threads_; ++t) {
+    std::size_t hi = range_[t + 1];
+    for (std::size_t k = offsets_[range_[t]]; k < offsets_[range_[t + 1]]; ++k)
+      hi = std::max<std::size_t>(hi, partner[k] + 1);
+    touch_end_[t] = hi;
+  }
+}
+
+void NeighborList::build(Particles& p, const std::function<void(const std::vector<std::uint32_t>&)>& on_permute) {
+  const std::size_t n = p.size();
+  // Springs of touching pairs, keyed by caller id so they survive the reordering.
+  std::vector<std::tuple<std::uint32_t, std::uint32_t, double, double, double>> carried;
+  if (offsets_.size() == n + 1) {
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::uint32_t k = offsets_[i]; k < offsets_[i + 1]; ++k)
+        if (touching[k]) carried.emplace_back(p.id[i], p.id[partner[k]], spring_x[k], spring_y[k], spring_z[k]);
+  }
+  std::vector<std::uint32_t> order;
+  sort_into_cells(p, order);
+  if (on_permute) on_permute(order);
+  list_pairs(p);
+  const std::size_t pairs = partner.size();
+  spring_x.assign(pairs, 0.0);
+  spring_y.assign(pairs, 0.0);
+  spring_z.assign(pairs, 0.0);
+  touching.assign(pairs, 0);
+  if (!carried.empty()) {
+    std::vector<std::uint32_t> index_of_id(n);
+    for (std::size_t i = 0; i < n; ++i) index_of_id[p.id[i]] = static_cast<std::uint32_t>(i);
+    for (const auto& [id_a, id_b, sx, sy, sz] : carried) {
+      std::uint32_t a = index_of_id[id_a], b = index_of_id[id_b];
+      const double sign = a < b ? 1.0 : -1.0;  // the spring belongs to the lower index's side
+      if (a > b) std::swap(a, b);
+      std::uint32_t k = offsets_[a];
+      while (k < offsets_[a + 1] && partner[k] != b) ++k;
+      // Not listed: the pair moved apart by more than the skin since it last touched, so the
+      // contact has ended and its spring is forgotten, exactly as the pair loop would have done.
+      if (k == offsets_[a + 1]) continue;
+      spring_x[k] = sign * sx;
+      spring_y[k] = sign * sy;
+      spring_z[k] = sign * sz;
+      touching[k] = 1;
+    }
+  }
+  ref_x_ = p.x;
+  ref_y_ = p.y;
+  ref_z_ = p.z;
+  split_ranges(n);
+  ++builds_;
+}
+
+}  // namespace millopt::dem

@@ -1,0 +1,73 @@
+#pragma once
+// Verlet neighbour list with a skin, built from a uniform cell grid in O(N).
+//
+// Each build sorts the particles into cell order (neighbours become neighbours in memory),
+// then lists, for every particle i, the particles j > i within r_i + r_j + skin. The list is
+// rebuilt when some particle has moved more than skin/2 since the last build: two particles then
+// approach by at most `skin`, so no pair that comes into contact can be missing from the list.
+//
+// The tangential spring of each pair lives in flat arrays aligned with the list (LAMMPS' layout),
+// with a `touching` flag whose 0 -> 1 transition is the onset of a collision. A rebuild carries
+// the springs of touching pairs over to the new list and order.
+#include <cstdint>
+#include <functional>
+#include <vector>
+
+#include "dem/particles.h"
+
+namespace millopt::dem {
+
+class NeighborList {
+ public:
+  // skin [m] > 0. threads >= 1: the pair loop is split into that many contiguous ranges of
+  // roughly equal pair count.
+  NeighborList(double skin, int threads);
+
+  double skin() const { return skin_; }
+  int threads() const { return threads_; }
+
+  // True when a particle moved more than skin/2 since the last build (or there was none).
+  bool needs_rebuild(const Particles& p) const;
+  // Largest displacement since the last build [m]; NaN when a position is not finite.
+  double max_displacement(const Particles& p) const;
+
+  // Sorts `p` into cell order, calls `on_permute(order)` so that per-particle data outside
+  // Particles follows (new index k holds old particle order[k]), and rebuilds the list.
+  void build(Particles& p, const std::function<void(const std::vector<std::uint32_t>&)>& on_permute);
+
+  // The pairs of particle i: indices [begin(i), end(i)) into partner/spring/touching.
+  std::uint32_t begin(std::size_t i) const { return offsets_[i]; }
+  std::uint32_t end(std::size_t i) const { return offsets_[i + 1]; }
+  std::size_t pair_count() const { return partner.size(); }
+
+  // Particle range [range_begin(t), range_end(t)) handled by thread t, and the highest
+  // partner index + 1 its pairs touch (the span of its force accumulator).
+  std::size_t range_begin(int t) const { return range_[t]; }
+  std::size_t range_end(int t) const { return range_[t + 1]; }
+  std::size_t touch_end(int t) const { return touch_end_[t]; }
+
+  long builds() const { return builds_; }
+
+  std::vector<std::uint32_t> partner;            // j of each pair
+  std::vector<double> spring_x, spring_y, spring_z;  // tangential displacement [m]
+  std::vector<std::uint8_t> touching;            // 1 while the pair is in contact
+
+ private:
+  void sort_into_cells(Particles& p, std::vector<std::uint32_t>& order);
+  void list_pairs(const Particles& p);
+  void split_ranges(std::size_t n);
+
+  double skin_;
+  int threads_;
+  long builds_ = 0;
+  std::vector<std::uint32_t> offsets_;
+  std::vector<double> ref_x_, ref_y_, ref_z_;
+  std::vector<std::size_t> range_, touch_end_;
+  // Cell grid of the last build.
+  double cell_size_ = 0.0;
+  double origin_[3] = {0, 0, 0};
+  int dims_[3] = {0, 0, 0};
+  std::vector<std::uint32_t> cell_start_, cell_of_;
+};
+
+}  // namespace millopt::dem
