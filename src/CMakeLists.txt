@@ -6,3 +6,22 @@ add_library(millopt_dem
   dem/neighbor_list.cpp)
 target_include_directories(millopt_dem PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(millopt_dem PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX)
+
+add_library(millopt_mill
+  mill/filling.cpp
+  mill/mill_run.cpp)
+target_link_libraries(millopt_mill PUBLIC millopt_dem)
+
+# The only layer that knows JSON and files.
+add_library(millopt_io
+  io/json_node.cpp
+  io/scene_json.cpp
+  io/summary_json.cpp
+  io/atomic_file.cpp
+  io/snapshot_writer.cpp)
+target_link_libraries(millopt_io PUBLIC millopt_mill nlohmann_json::nlohmann_json)
+
+add_executable(millopt
+  cli/main.cpp
+  cli/simulate_command.cpp)
+target_link_libraries(millopt PRIVATE millopt_io CLI11::CLI11)

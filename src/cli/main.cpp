@@ -1,0 +1,28 @@
+// millopt: ball-mill design by DEM simulation. Subcommands are registered here; each lives in
+// its own file and returns its exit status through CLI::RuntimeError.
+#include <CLI/CLI.hpp>
+#include <exception>
+#include <iostream>
+
+#include "build_info.h"
+#include "cli/exit_codes.h"
+#include "cli/simulate_command.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"millopt: design tumbling and rocking ball mills by DEM simulation"};
+  app.set_version_flag("--version", std::string(millopt::build_info::version) + " (" + millopt::build_info::git_describe + ")");
+  app.require_subcommand(1);
+  millopt::cli::add_simulate_command(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::RuntimeError& e) {
+    return e.get_exit_code();
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : millopt::cli::exit_invalid_input;
+  } catch (const std::exception& e) {
+    std::cerr << "millopt: error: " << e.what() << '\n';
+    return millopt::cli::exit_runtime_error;
+  }
+  return 0;
+}

@@ -1,0 +1,89 @@
+#include "cli/simulate_command.h"
+
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+
+#include "cli/exit_codes.h"
+#include "dem/numerical_failure.h"
+#include "io/atomic_file.h"
+#include "io/input_error.h"
+#include "io/scene_json.h"
+#include "io/snapshot_writer.h"
+#include "io/summary_json.h"
+#include "mill/filling.h"
+#include "mill/mill_run.h"
+
+namespace millopt::cli {
+
+namespace {
+
+struct SimulateOptions {
+  std::string scene_file;
+  std::string out_dir;
+  int threads = 0;
+};
+
+int simulate(const SimulateOptions& o) {
+  mill::MillScene scene;
+  try {
+    scene = io::load_scene_file(o.scene_file);
+  } catch (const io::InputError& e) {
+    std::cerr << "millopt simulate: invalid scene: " << e.what() << '\n';
+    return exit_invalid_input;
+  }
+  if (o.threads > 0) scene.run.threads = o.threads;
+  const std::string out = o.out_dir.empty()
+                              ? "results/runs/" + std::filesystem::path(o.scene_file).stem().string()
+                              : o.out_dir;
+  const double nc = scene.critical_speed();
+  std::printf("millopt simulate %s: D = %.3f m, L = %.3f m, %d balls of %.1f mm, N = %.2f rpm (%.3f Nc, Nc = %.2f rpm)%s%s\n",
+              o.scene_file.c_str(), scene.pot.diameter, scene.pot.length, scene.balls.count, scene.balls.diameter * 1e3,
+              scene.speed_rpm, scene.speed_rpm / nc, nc, scene.pot.fins.present() ? ", fins" : "",
+              scene.rocking ? ", rocking" : "");
+  std::unique_ptr<io::SnapshotWriter> snapshots;
+  mill::MillResult result;
+  try {
+    io::prepare_output_directory(out);
+    mill::SnapshotSink sink;
+    if (!scene.snapshot_times.empty()) {
+      snapshots = std::make_unique<io::SnapshotWriter>(out + "/snapshots", 0.5 * scene.balls.diameter);
+      sink = [&](const mill::Snapshot& s) { snapshots->write(s); };
+    }
+    result = mill::run_mill(scene, sink);
+  } catch (const mill::ChargeDoesNotFit& e) {
+    std::cerr << "millopt simulate: invalid scene: " << o.scene_file << ": /balls: " << e.what() << '\n';
+    return exit_invalid_input;
+  } catch (const dem::NumericalFailure& e) {
+    std::cerr << "millopt simulate: " << e.what() << '\n';
+    io::write_file_atomically(out + "/summary.json", io::failure_json(scene, e.report()).dump(2) + "\n");
+    return exit_numerical_failure;
+  }
+  io::write_file_atomically(out + "/summary.json", io::summary_json(scene, result).dump(2) + "\n");
+  for (const auto& w : result.warnings) std::printf("warning: %s\n", w.c_str());
+  std::printf("E_W   = %.4g +- %.2g J/(kg s)  (%s relative speed)\n", result.specific_impact_energy.mean,
+              result.specific_impact_energy.stderr_,
+              scene.run.impact_speed == mill::ImpactSpeed::full ? "full" : "normal");
+  std::printf("power = %.4g +- %.2g W", result.power.mean, result.power.stderr_);
+  if (scene.rocking) std::printf(", swing %.4g +- %.2g W", result.swing_power.mean, result.swing_power.stderr_);
+  std::printf("\ncollisions %ld in %.3f s sampled; %ld steps in %.1f s (%.3g particle-steps/s, %d threads)\n",
+              result.totals.total_collisions(), result.sampled_time, result.steps, result.stepping_wall_time,
+              result.particle_steps_per_second, scene.run.threads);
+  std::printf("wrote %s/summary.json\n", out.c_str());
+  return exit_ok;
+}
+
+}  // namespace
+
+void add_simulate_command(CLI::App& app) {
+  auto o = std::make_shared<SimulateOptions>();
+  CLI::App* cmd = app.add_subcommand("simulate", "Run one mill scene and write DIR/summary.json (E_W, power, collisions)");
+  cmd->add_option("scene", o->scene_file, "Scene file (JSON); keys are documented in README.md")->required();
+  cmd->add_option("--out", o->out_dir, "Output directory (default results/runs/<scene name>)");
+  cmd->add_option("--threads", o->threads, "Threads (overrides run.threads; results depend on it bit-wise)")
+      ->check(CLI::Range(1, 256));
+  cmd->callback([o] { throw CLI::RuntimeError(simulate(*o)); });
+}
+
+}  // namespace millopt::cli

@@ -1,0 +1,218 @@
+#include "io/scene_json.h"
+
+#include <cmath>
+#include <numbers>
+
+#include "dem/contact_params.h"
+#include "mill/filling.h"
+
+namespace millopt::io {
+
+using mill::MillScene;
+
+namespace {
+
+bool positive(double v) { return v > 0.0; }
+
+dem::ElasticMaterial read_material(const JsonNode& n, const dem::ElasticMaterial& fallback) {
+  dem::ElasticMaterial m;
+  m.youngs_modulus = number_or(n, "youngs_modulus", fallback.youngs_modulus, "a Young's modulus in Pa, > 0 and <= 1e13",
+                               [](double v) { return v > 0.0 && v <= 1e13; });
+  m.poisson_ratio = number_or(n, "poisson_ratio", fallback.poisson_ratio, "a Poisson's ratio in (-1, 0.5)",
+                              [](double v) { return v > -1.0 && v < 0.5; });
+  return m;
+}
+
+double read_friction(const JsonNode& n, double fallback) {
+  return number_or(n, "friction", fallback, "a friction coefficient >= 0 and <= 10",
+                   [](double v) { return v >= 0.0 && v <= 10.0; });
+}
+
+void read_mill(const JsonNode& m, MillScene& s) {
+  m.expect_object({"diameter", "length", "fins", "speed", "rocking"});
+  s.pot.diameter = m.at("diameter").number("an inner diameter in m, > 0 and <= 20", [](double v) { return v > 0 && v <= 20; });
+  s.pot.length = m.at("length").number("an inner length in m, > 0 and <= 50", [](double v) { return v > 0 && v <= 50; });
+  if (const auto f = m.find("fins")) {
+    f->expect_object({"count", "height", "width"});
+    s.pot.fins.count = static_cast<int>(f->at("count").integer("a fin count from 0 to 64", [](long v) { return v >= 0 && v <= 64; }));
+    const double R = s.pot.radius();
+    s.pot.fins.height = f->at("height").number("a fin height in m, >= 0 and below the pot radius",
+                                               [R](double v) { return v >= 0 && v < R; });
+    if (s.pot.fins.present()) {
+      const double slot = 2 * std::numbers::pi * (R - s.pot.fins.height) / s.pot.fins.count;
+      s.pot.fins.width = f->at("width").number("a fin width in m, > 0 and narrower than the spacing between fins",
+                                               [slot](double v) { return v > 0 && v < slot; });
+    } else {
+      s.pot.fins.width = number_or(*f, "width", 0.0, "a fin width in m, >= 0", [](double v) { return v >= 0; });
+    }
+  }
+  const JsonNode speed = m.at("speed");
+  speed.expect_object({"fraction_of_critical", "rpm"});
+  if (*speed.one_of({"fraction_of_critical", "rpm"}, true) == "rpm") {
+    s.speed_rpm = speed.at("rpm").number("a speed in rpm, > 0 and <= 10000", [](double v) { return v > 0 && v <= 1e4; });
+  } else {
+    const double f = speed.at("fraction_of_critical").number("a fraction of the critical speed N/Nc, > 0 and <= 10",
+                                                            [](double v) { return v > 0 && v <= 10; });
+    s.speed_rpm = f * mill::critical_speed_rpm(s.pot.diameter);
+  }
+  if (const auto r = m.find("rocking")) {
+    r->expect_object({"swings_per_minute", "amplitude_deg"});
+    mill::Rocking rock;
+    rock.frequency = r->at("swings_per_minute").number("a swing frequency in swings per minute, > 0 and <= 600",
+                                                       [](double v) { return v > 0 && v <= 600; }) / 60.0;
+    // The paper gives no amplitude: it must be stated.
+    rock.amplitude = r->at("amplitude_deg").number("a swing amplitude in degrees, >= 0 and < 90",
+                                                   [](double v) { return v >= 0 && v < 90; }) * std::numbers::pi / 180.0;
+    s.rocking = rock;
+  }
+}
+
+void read_balls(const JsonNode& b, MillScene& s) {
+  b.expect_object({"diameter", "count", "fill", "bed_porosity", "density", "youngs_modulus", "poisson_ratio", "friction"});
+  const double smallest = std::min(s.pot.diameter, s.pot.length);
+  s.balls.diameter = b.at("diameter").number("a ball diameter in m, > 0 and smaller than the pot's diameter and length",
+                                             [smallest](double v) { return v > 0 && v < smallest; });
+  if (s.pot.fins.present()) {
+    // The balls must pass between the fins at their tips.
+    const double gap = 2 * std::numbers::pi * (s.pot.radius() - s.pot.fins.height) / s.pot.fins.count - s.pot.fins.width;
+    if (s.balls.diameter >= gap)
+      b.at("diameter").fail("a ball diameter smaller than the gap between fins (" + std::to_string(gap) + " m)");
+    if (s.balls.diameter >= 2 * (s.pot.radius() - s.pot.fins.height))
+      b.at("diameter").fail("a ball diameter smaller than the free diameter inside the fins");
+  }
+  const double porosity = number_or(b, "bed_porosity", s.balls.bed_porosity, "a bed porosity from 0.2 to 0.7",
+                                    [](double v) { return v >= 0.2 && v <= 0.7; });
+  s.balls.bed_porosity = porosity;
+  if (*b.one_of({"count", "fill"}, true) == "count") {
+    s.balls.count = static_cast<int>(b.at("count").integer("a ball count from 1 to 10000000", [](long v) { return v >= 1 && v <= 10000000; }));
+  } else {
+    const double fill = b.at("fill").number("a ball filling fraction J, > 0 and <= 0.9", [](double v) { return v > 0 && v <= 0.9; });
+    s.balls.count = mill::ball_count_for_fill(s.pot, s.balls.diameter, fill, porosity);
+    if (s.balls.count < 1) b.at("fill").fail("a filling that holds at least one ball");
+  }
+  s.balls.density = number_or(b, "density", s.balls.density, "a density in kg/m^3, > 0 and <= 30000",
+                              [](double v) { return v > 0 && v <= 3e4; });
+  s.balls.material = read_material(b, s.balls.material);
+  s.balls.friction = read_friction(b, s.balls.friction);
+}
+
+void read_contact(const JsonNode& c, MillScene& s) {
+  c.expect_object({"model", "damping"});
+  s.law = c.at("model").string({"voigt", "hertz-mindlin"}) == "voigt" ? dem::ContactLaw::linear_voigt
+                                                                      : dem::ContactLaw::hertz_mindlin;
+  s.damping_ratio = 1.0;
+  if (const auto d = c.find("damping")) {
+    if (d->is_string()) {
+      d->string({"critical"});
+    } else if (d->is_object()) {
+      d->expect_object({"restitution", "damping_ratio"});
+      if (*d->one_of({"restitution", "damping_ratio"}, true) == "restitution") {
+        const double e = d->at("restitution").number("a coefficient of restitution in (0, 1]", [](double v) { return v > 0 && v <= 1; });
+        s.damping_ratio = dem::damping_ratio_for_restitution(s.law, e);
+      } else {
+        s.damping_ratio = d->at("damping_ratio").number("a damping ratio zeta from 0 to 10", [](double v) { return v >= 0 && v <= 10; });
+      }
+    } else {
+      d->fail("\"critical\" or {\"restitution\": e} or {\"damping_ratio\": zeta}");
+    }
+  }
+}
+
+void read_run(const JsonNode& r, MillScene& s) {
+  r.expect_object({"time_step", "settle_time", "warmup_revolutions", "sample_revolutions", "seed", "threads",
+                   "impact_speed", "neighbour_skin"});
+  auto& run = s.run;
+  run.time_step = number_or(r, "time_step", run.time_step, "a time step in s, > 0 and <= 1e-3", [](double v) { return v > 0 && v <= 1e-3; });
+  run.settle_time = number_or(r, "settle_time", run.settle_time, "a settling time in s, >= 0 and <= 100", [](double v) { return v >= 0 && v <= 100; });
+  run.warmup_revolutions = number_or(r, "warmup_revolutions", run.warmup_revolutions, "a number of revolutions, >= 0 and <= 1000",
+                                     [](double v) { return v >= 0 && v <= 1000; });
+  run.sample_revolutions = static_cast<int>(integer_or(r, "sample_revolutions", run.sample_revolutions,
+                                                       "a whole number of revolutions from 2 to 10000 (batches for the standard error)",
+                                                       [](long v) { return v >= 2 && v <= 10000; }));
+  run.seed = static_cast<std::uint32_t>(integer_or(r, "seed", run.seed, "a seed from 0 to 4294967295",
+                                                   [](long v) { return v >= 0 && v <= 4294967295L; }));
+  run.threads = static_cast<int>(integer_or(r, "threads", run.threads, "a thread count from 1 to 256", [](long v) { return v >= 1 && v <= 256; }));
+  if (const auto i = r.find("impact_speed"))
+    run.impact_speed = i->string({"full", "normal"}) == "full" ? mill::ImpactSpeed::full : mill::ImpactSpeed::normal;
+  const double radius = 0.5 * s.balls.diameter;
+  run.neighbour_skin = number_or(r, "neighbour_skin", run.neighbour_skin, "a skin in m, >= 0 and <= the ball radius",
+                                 [radius](double v) { return v >= 0 && v <= radius; });
+}
+
+}  // namespace
+
+MillScene read_scene(const JsonNode& n) {
+  n.expect_object({"mill", "balls", "wall", "powder", "contact", "run", "output"});
+  MillScene s;
+  read_mill(n.at("mill"), s);
+  read_balls(n.at("balls"), s);
+  if (const auto w = n.find("wall")) {
+    w->expect_object({"youngs_modulus", "poisson_ratio", "friction"});
+    s.wall.material = read_material(*w, s.balls.material);
+    s.wall.friction = read_friction(*w, s.balls.friction);
+  } else {
+    s.wall.material = s.balls.material;
+    s.wall.friction = s.balls.friction;
+  }
+  const JsonNode powder = n.at("powder");
+  powder.expect_object({"mass"});
+  s.powder_mass = powder.at("mass").number("a powder mass W in kg, > 0", positive);
+  if (const auto c = n.find("contact")) read_contact(*c, s);
+  if (const auto r = n.find("run")) read_run(*r, s);
+  if (const auto o = n.find("output")) {
+    o->expect_object({"snapshot_times"});
+    if (const auto t = o->find("snapshot_times")) {
+      const double window = (s.run.warmup_revolutions + s.run.sample_revolutions) * s.revolution_period();
+      double previous = -1;
+      for (const auto& e : t->elements()) {
+        const double v = e.number("a time in s after spin-up, increasing, within the run (" + std::to_string(window) + " s)",
+                                  [&](double x) { return x > previous && x >= 0 && x <= window; });
+        s.snapshot_times.push_back(v);
+        previous = v;
+      }
+    }
+  }
+  return s;
+}
+
+MillScene load_scene_file(const std::string& file) { return read_scene(JsonNode::load_file(file)); }
+
+nlohmann::json scene_to_json(const MillScene& s) {
+  using nlohmann::json;
+  json mill = {{"diameter", s.pot.diameter}, {"length", s.pot.length}, {"speed", {{"rpm", s.speed_rpm}}}};
+  if (s.pot.fins.count > 0)
+    mill["fins"] = {{"count", s.pot.fins.count}, {"height", s.pot.fins.height}, {"width", s.pot.fins.width}};
+  if (s.rocking)
+    mill["rocking"] = {{"swings_per_minute", s.rocking->frequency * 60.0},
+                       {"amplitude_deg", s.rocking->amplitude * 180.0 / std::numbers::pi}};
+  json out = {
+      {"mill", mill},
+      {"balls", {{"diameter", s.balls.diameter}, {"count", s.balls.count}, {"density", s.balls.density},
+                 {"youngs_modulus", s.balls.material.youngs_modulus}, {"poisson_ratio", s.balls.material.poisson_ratio},
+                 {"friction", s.balls.friction}, {"bed_porosity", s.balls.bed_porosity}}},
+      {"wall", {{"youngs_modulus", s.wall.material.youngs_modulus}, {"poisson_ratio", s.wall.material.poisson_ratio},
+                {"friction", s.wall.friction}}},
+      {"powder", {{"mass", s.powder_mass}}},
+      {"contact", {{"model", dem::contact_law_name(s.law)}, {"damping", {{"damping_ratio", s.damping_ratio}}}}},
+      {"run", {{"time_step", s.run.time_step}, {"settle_time", s.run.settle_time},
+               {"warmup_revolutions", s.run.warmup_revolutions}, {"sample_revolutions", s.run.sample_revolutions},
+               {"seed", s.run.seed}, {"threads", s.run.threads},
+               {"impact_speed", s.run.impact_speed == mill::ImpactSpeed::full ? "full" : "normal"},
+               {"neighbour_skin", s.run.neighbour_skin}}}};
+  if (!s.snapshot_times.empty()) out["output"] = {{"snapshot_times", s.snapshot_times}};
+  return out;
+}
+
+nlohmann::json scene_derived_json(const MillScene& s) {
+  const double ball_mass = std::numbers::pi / 6 * std::pow(s.balls.diameter, 3) * s.balls.density;
+  return {{"critical_speed_rpm", s.critical_speed()},
+          {"speed_fraction_of_critical", s.speed_rpm / s.critical_speed()},
+          {"pot_volume_m3", s.pot.free_volume()},
+          {"fill", mill::fill_of_ball_count(s.pot, s.balls.diameter, s.balls.count, s.balls.bed_porosity)},
+          {"ball_mass_total_kg", ball_mass * s.balls.count},
+          {"damping_ratio", s.damping_ratio},
+          {"rocking", s.rocking.has_value() && s.rocking->amplitude > 0},
+          {"fins", s.pot.fins.present()}};
+}
+
+}  // namespace millopt::io

@@ -1,0 +1,22 @@
+#pragma once
+// Mill scene files: JSON in (validated, with file and path in every error), resolved JSON out.
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "io/json_node.h"
+#include "mill/mill_scene.h"
+
+namespace millopt::io {
+
+// Reads a scene from a JSON object (the whole file, or a scene inside a study or calibration).
+// Every key is checked; unknown keys, wrong types and out-of-range values are InputErrors.
+mill::MillScene read_scene(const JsonNode& node);
+mill::MillScene load_scene_file(const std::string& file);
+
+// The fully resolved scene (defaults filled in, fill turned into a count, speed in rpm), in the
+// same keys, so that it can be read back as a scene.
+nlohmann::json scene_to_json(const mill::MillScene& scene);
+// Quantities derived from the scene that users check: critical speed, N/Nc, filling, ball mass.
+nlohmann::json scene_derived_json(const mill::MillScene& scene);
+
+}  // namespace millopt::io

@@ -1,0 +1,51 @@
+#include "io/snapshot_writer.h"
+
+#include <cstdio>
+#include <filesystem>
+#include <sstream>
+
+#include "io/atomic_file.h"
+
+namespace millopt::io {
+
+SnapshotWriter::SnapshotWriter(std::string directory, double ball_radius)
+    : dir_(std::move(directory)), radius_(ball_radius) {
+  std::filesystem::create_directories(dir_);
+}
+
+void SnapshotWriter::write(const mill::Snapshot& s) {
+  char stem[32];
+  std::snprintf(stem, sizeof stem, "snapshot_%04zu", written_.size());
+  std::ostringstream csv;
+  csv.precision(9);
+  csv << "# time_s=" << s.time << " pot frame: z along the pot axis\nball,x_m,y_m,z_m,speed_m_per_s\n";
+  for (std::size_t i = 0; i < s.ball.size(); ++i)
+    csv << s.ball[i] << ',' << s.position[i].x() << ',' << s.position[i].y() << ',' << s.position[i].z() << ','
+        << s.speed[i] << '\n';
+  write_file_atomically(dir_ + "/" + stem + ".csv", csv.str());
+
+  std::ostringstream vtp;
+  vtp.precision(9);
+  vtp << "<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" version=\"0.1\" byte_order=\"LittleEndian\">\n"
+      << "<PolyData><Piece NumberOfPoints=\"" << s.ball.size() << "\" NumberOfVerts=\"0\" NumberOfLines=\"0\" "
+      << "NumberOfStrips=\"0\" NumberOfPolys=\"0\">\n<PointData Scalars=\"speed\">\n"
+      << "<DataArray type=\"Float64\" Name=\"speed\" format=\"ascii\">\n";
+  for (double v : s.speed) vtp << v << ' ';
+  vtp << "\n</DataArray>\n<DataArray type=\"Float64\" Name=\"radius\" format=\"ascii\">\n";
+  for (std::size_t i = 0; i < s.ball.size(); ++i) vtp << radius_ << ' ';
+  vtp << "\n</DataArray>\n<DataArray type=\"UInt32\" Name=\"ball\" format=\"ascii\">\n";
+  for (auto id : s.ball) vtp << id << ' ';
+  vtp << "\n</DataArray>\n</PointData>\n<Points><DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">\n";
+  for (const auto& x : s.position) vtp << x.x() << ' ' << x.y() << ' ' << x.z() << '\n';
+  vtp << "</DataArray></Points>\n</Piece></PolyData>\n</VTKFile>\n";
+  write_file_atomically(dir_ + "/" + stem + ".vtp", vtp.str());
+
+  written_.emplace_back(s.time, std::string(stem) + ".vtp");
+  std::ostringstream pvd;
+  pvd << "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n<Collection>\n";
+  for (const auto& [t, f] : written_) pvd << "<DataSet timestep=\"" << t << "\" file=\"" << f << "\"/>\n";
+  pvd << "</Collection>\n</VTKFile>\n";
+  write_file_atomically(dir_ + "/snapshots.pvd", pvd.str());
+}
+
+}  // namespace millopt::io

@@ -1,0 +1,22 @@
+#pragma once
+// Charge snapshots in the pot frame, for the paper's Table 3/4 pictures: one CSV and one VTK
+// PolyData (.vtp) file per snapshot, and a ParaView collection (.pvd) indexing them by time.
+#include <string>
+#include <vector>
+
+#include "mill/mill_run.h"
+
+namespace millopt::io {
+
+class SnapshotWriter {
+ public:
+  SnapshotWriter(std::string directory, double ball_radius);
+  void write(const mill::Snapshot& s);  // writes snapshot_NNNN.csv/.vtp and rewrites the .pvd
+
+ private:
+  std::string dir_;
+  double radius_;
+  std::vector<std::pair<double, std::string>> written_;
+};
+
+}  // namespace millopt::io

@@ -1,0 +1,92 @@
+#include "io/summary_json.h"
+
+#include "build_info.h"
+#include "io/scene_json.h"
+
+namespace millopt::io {
+
+using nlohmann::json;
+
+json provenance_json(int threads, std::uint32_t seed) {
+  return {{"version", build_info::version}, {"git_describe", build_info::git_describe},
+          {"compiler", build_info::compiler}, {"cxx_flags", build_info::cxx_flags},
+          {"build_type", build_info::build_type}, {"threads", threads}, {"seed", seed}};
+}
+
+namespace {
+json per_kind(auto value) {
+  json j = json::object();
+  for (int k = 0; k < dem::contact_kind_count; ++k) j[dem::contact_kind_name(static_cast<dem::ContactKind>(k))] = value(k);
+  return j;
+}
+}  // namespace
+
+json summary_json(const mill::MillScene& scene, const mill::MillResult& r) {
+  const auto& t = r.totals;
+  const double T = r.sampled_time;
+  json spectrum = json::array();
+  for (int b = 0; b < mill::SpectrumBins::count; ++b) {
+    spectrum.push_back({{"energy_from", b == 0 ? 0.0 : mill::SpectrumBins::lower_edge(b)},
+                        {"energy_to", b == mill::SpectrumBins::count - 1 ? -1.0 : mill::SpectrumBins::lower_edge(b + 1)},
+                        {"collisions", t.spectrum_counts[b]},
+                        {"energy", t.spectrum_energy[b]}});
+  }
+  json batches = json::array();
+  for (const auto& b : r.batches)
+    batches.push_back({{"duration", b.duration}, {"specific_impact_energy", b.specific_impact_energy},
+                       {"power", b.power}, {"swing_power", b.swing_power}, {"collisions", b.collisions}});
+  const double stepping = r.stage_times.total() > 0 ? r.stage_times.total() : 1.0;
+  return {
+      {"units", {{"specific_impact_energy", "J/(kg s)"}, {"power", "W"}, {"energy", "J"}, {"time", "s"},
+                 {"collision_rate", "1/s"}}},
+      {"specific_impact_energy", r.specific_impact_energy.mean},
+      {"specific_impact_energy_stderr", r.specific_impact_energy.stderr_},
+      {"impact_speed", scene.run.impact_speed == mill::ImpactSpeed::full ? "full" : "normal"},
+      {"specific_impact_energy_normal", r.specific_impact_energy_normal.mean},
+      {"specific_impact_energy_normal_stderr", r.specific_impact_energy_normal.stderr_},
+      {"specific_impact_energy_full", r.specific_impact_energy_full.mean},
+      {"specific_impact_energy_full_stderr", r.specific_impact_energy_full.stderr_},
+      {"impact_energy_total", r.impact_energy},
+      {"collisions", per_kind([&](int k) { return t.collisions[k]; })},
+      {"collisions_total", t.total_collisions()},
+      {"collision_rate", per_kind([&](int k) { return static_cast<double>(t.collisions[k]) / T; })},
+      {"collision_rate_total", static_cast<double>(t.total_collisions()) / T},
+      {"impact_energy_by_kind", per_kind([&](int k) {
+         return scene.run.impact_speed == mill::ImpactSpeed::full ? t.energy_full[k] : t.energy_normal[k];
+       })},
+      {"collision_energy_spectrum", spectrum},
+      {"power", r.power.mean},
+      {"power_stderr", r.power.stderr_},
+      {"swing_power", r.swing_power.mean},
+      {"swing_power_stderr", r.swing_power.stderr_},
+      {"batches", batches},
+      {"balls", scene.balls.count},
+      {"time_step", scene.run.time_step},
+      {"steps", r.steps},
+      {"settle_time", r.settle_time},
+      {"settle_speed", r.settle_speed},
+      {"sampled_time", T},
+      {"wall_time", r.stepping_wall_time},
+      {"particle_steps_per_second", r.particle_steps_per_second},
+      {"stage_share", {{"integrate", r.stage_times.integrate / stepping},
+                       {"neighbours", r.stage_times.neighbours / stepping},
+                       {"pair_forces", r.stage_times.pair_forces / stepping},
+                       {"finish_and_walls", r.stage_times.finish / stepping}}},
+      {"neighbour_builds", r.neighbour_builds},
+      {"contacts_per_ball", r.contacts_per_ball},
+      {"max_overlap_ratio", r.max_overlap_ratio},
+      {"tensile_clamps", r.tensile_clamps},
+      {"warnings", r.warnings},
+      {"derived", scene_derived_json(scene)},
+      {"scene", scene_to_json(scene)},
+      {"provenance", provenance_json(scene.run.threads, scene.run.seed)}};
+}
+
+json failure_json(const mill::MillScene& scene, const dem::FailureReport& f) {
+  return {{"failure", {{"step", f.step}, {"time", f.time}, {"ball", f.ball}, {"quantity", f.quantity},
+                       {"cause", f.cause}, {"suggestion", f.suggestion}}},
+          {"scene", scene_to_json(scene)},
+          {"provenance", provenance_json(scene.run.threads, scene.run.seed)}};
+}
+
+}  // namespace millopt::io

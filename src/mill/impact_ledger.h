@@ -1,0 +1,89 @@
+#pragma once
+// The collision-energy ledger behind paper Eq. 10. Every contact onset is one collision with
+// impact energy 1/2 m v^2, m the ball mass (2 m* for a ball-ball pair, which is m for equal
+// balls), v the relative speed at the contact point: its normal component or the full relative
+// speed, both recorded. One tally per thread, reduced in thread order when taken.
+#include <array>
+#include <cmath>
+#include <vector>
+
+#include "dem/impact_sink.h"
+
+namespace millopt::mill {
+
+enum class ImpactSpeed { normal, full };
+
+// Log-spaced energy bins: 4 per decade from 1e-12 J to 1 J, plus under- and overflow.
+struct SpectrumBins {
+  static constexpr double lowest = 1e-12;  // [J]
+  static constexpr int per_decade = 4;
+  static constexpr int decades = 12;
+  static constexpr int count = per_decade * decades + 2;  // [0] below lowest, [count-1] above 1 J
+  static double lower_edge(int bin) { return lowest * std::pow(10.0, static_cast<double>(bin - 1) / per_decade); }
+  static int bin_of(double energy) {
+    if (!(energy >= lowest)) return 0;
+    const int b = 1 + static_cast<int>(std::floor(std::log10(energy / lowest) * per_decade));
+    return b < count - 1 ? b : count - 1;
+  }
+};
+
+struct ImpactTotals {
+  std::array<long, dem::contact_kind_count> collisions{};
+  std::array<double, dem::contact_kind_count> energy_normal{};  // [J]
+  std::array<double, dem::contact_kind_count> energy_full{};    // [J]
+  std::array<long, SpectrumBins::count> spectrum_counts{};
+  std::array<double, SpectrumBins::count> spectrum_energy{};   // [J]
+
+  long total_collisions() const { long s = 0; for (long c : collisions) s += c; return s; }
+  double total_energy(ImpactSpeed speed) const {
+    double s = 0;
+    for (double e : speed == ImpactSpeed::normal ? energy_normal : energy_full) s += e;
+    return s;
+  }
+  void add(const ImpactTotals& o) {
+    for (int k = 0; k < dem::contact_kind_count; ++k) {
+      collisions[k] += o.collisions[k];
+      energy_normal[k] += o.energy_normal[k];
+      energy_full[k] += o.energy_full[k];
+    }
+    for (int b = 0; b < SpectrumBins::count; ++b) {
+      spectrum_counts[b] += o.spectrum_counts[b];
+      spectrum_energy[b] += o.spectrum_energy[b];
+    }
+  }
+};
+
+class ImpactLedger {
+ public:
+  ImpactLedger(int threads, ImpactSpeed spectrum_speed) : tallies_(threads), speed_(spectrum_speed) {}
+
+  void on_impact(int thread, dem::ContactKind kind, double mass, double normal_speed, double speed) {
+    ImpactTotals& t = tallies_[thread].totals;
+    const int k = static_cast<int>(kind);
+    const double en = 0.5 * mass * normal_speed * normal_speed, ef = 0.5 * mass * speed * speed;
+    ++t.collisions[k];
+    t.energy_normal[k] += en;
+    t.energy_full[k] += ef;
+    const double e = speed_ == ImpactSpeed::normal ? en : ef;
+    const int b = SpectrumBins::bin_of(e);
+    ++t.spectrum_counts[b];
+    t.spectrum_energy[b] += e;
+  }
+
+  // Sum of the tallies in thread order since the last take; clears them.
+  ImpactTotals take() {
+    ImpactTotals sum;
+    for (auto& t : tallies_) {
+      sum.add(t.totals);
+      t.totals = ImpactTotals{};
+    }
+    return sum;
+  }
+
+ private:
+  struct alignas(64) Tally { ImpactTotals totals; };
+  std::vector<Tally> tallies_;
+  ImpactSpeed speed_;
+};
+
+}  // namespace millopt::mill

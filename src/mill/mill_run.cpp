@@ -1,0 +1,162 @@
+#include "mill/mill_run.h"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "mill/filling.h"
+#include "mill/pot_walls.h"
+
+namespace millopt::mill {
+
+namespace {
+
+Estimate batch_mean(const std::vector<BatchRecord>& b, double BatchRecord::*field) {
+  Estimate e;
+  const double n = static_cast<double>(b.size());
+  for (const auto& r : b) e.mean += r.*field / n;
+  if (b.size() < 2) return e;
+  double ss = 0;
+  for (const auto& r : b) ss += (r.*field - e.mean) * (r.*field - e.mean);
+  e.stderr_ = std::sqrt(ss / (n - 1) / n);
+  return e;
+}
+
+double rms_speed(const dem::Particles& p) {
+  double s = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) s += p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i] + p.vz[i] * p.vz[i];
+  return std::sqrt(s / static_cast<double>(p.size()));
+}
+
+template <class Law, bool HasFins, bool HasRocking>
+MillResult run_specialised(const MillScene& scene, const SnapshotSink& snapshots) {
+  const RunSettings& run = scene.run;
+  const double dt = run.time_step;
+  dem::Particles p;
+  for (const auto& x : place_balls(scene.pot, scene.balls.diameter, scene.balls.count, run.seed))
+    p.add_sphere(x, 0.5 * scene.balls.diameter, scene.balls.density);
+
+  const dem::ContactParams ball_ball = dem::make_contact_params(scene.balls.material, scene.balls.material,
+                                                                scene.balls.friction, scene.damping_ratio);
+  const dem::ContactParams ball_wall = dem::make_contact_params(scene.balls.material, scene.wall.material,
+                                                                scene.wall.friction, scene.damping_ratio);
+  const double spin = rpm_to_rad_per_s(scene.speed_rpm);
+  const Rocking rocking = scene.rocking.value_or(Rocking{});
+  // The pot rests while the charge settles; the start time is fixed once settling is done.
+  PotMotion resting(spin, rocking, INFINITY);
+  PotWalls<HasFins, HasRocking> walls(scene.pot, resting, ball_wall, p.size(), run.threads);
+  ImpactLedger ledger(run.threads, run.impact_speed);
+  dem::EngineSettings es;
+  es.time_step = dt;
+  es.gravity = Vec3(0, -standard_gravity, 0);
+  es.skin = run.neighbour_skin;
+  es.threads = run.threads;
+  dem::Engine<Law, PotWalls<HasFins, HasRocking>, ImpactLedger> engine(es, ball_ball, p, walls, ledger);
+
+  MillResult result;
+  const double t_start = omp_get_wtime();
+  const auto steps_for = [dt](double seconds) { return std::max(1L, std::lround(seconds / dt)); };
+
+  // Settle: at least settle_time, extended (up to 4x) until the rms speed is below 1 cm/s.
+  constexpr double settled_speed = 0.01;  // [m/s]
+  engine.run(steps_for(run.settle_time));
+  for (int extra = 0; extra < 6 && rms_speed(p) > settled_speed; ++extra) engine.run(steps_for(0.5 * run.settle_time));
+  result.settle_time = engine.time();
+  result.settle_speed = rms_speed(p);
+  if (result.settle_speed > settled_speed)
+    result.warnings.push_back("charge not settled at spin-up: rms speed " + std::to_string(result.settle_speed) +
+                              " m/s after " + std::to_string(result.settle_time) + " s");
+
+  // Spin up; the warm-up is discarded.
+  const double t0 = engine.time();
+  walls.start_motion(PotMotion(spin, rocking, t0));
+  std::size_t next_snapshot = 0;
+  const auto run_with_snapshots = [&](long steps) {
+    const long end = engine.step_count() + steps;
+    while (engine.step_count() < end) {
+      long chunk = end - engine.step_count();
+      if (snapshots && next_snapshot < scene.snapshot_times.size()) {
+        const long at = std::lround((t0 + scene.snapshot_times[next_snapshot]) / dt);
+        if (at <= end) chunk = std::max(0L, at - engine.step_count());
+      }
+      engine.run(chunk);
+      if (snapshots && next_snapshot < scene.snapshot_times.size() &&
+          engine.step_count() >= std::lround((t0 + scene.snapshot_times[next_snapshot]) / dt)) {
+        const Mat3 q = walls.pose().orientation;
+        Snapshot s{engine.time() - t0, p.id, {}, {}};
+        for (std::size_t i = 0; i < p.size(); ++i) {
+          s.position.push_back(q.transpose() * p.position(i));
+          s.speed.push_back(p.velocity(i).norm());
+        }
+        snapshots(s);
+        ++next_snapshot;
+      }
+    }
+  };
+  run_with_snapshots(steps_for(run.warmup_revolutions * scene.revolution_period()));
+  ledger.take();
+  walls.take_power();
+
+  // Sample: batches of one revolution, or one swing period for a rocking mill.
+  double batch_time = scene.revolution_period();
+  int batches = run.sample_revolutions;
+  if (HasRocking) {
+    batch_time = 1.0 / rocking.frequency;
+    batches = std::max(2, static_cast<int>(std::ceil(run.sample_revolutions * scene.revolution_period() / batch_time)));
+  }
+  const long batch_steps = steps_for(batch_time);
+  for (int b = 0; b < batches; ++b) {
+    run_with_snapshots(batch_steps);
+    const ImpactTotals t = ledger.take();
+    const auto [tumbling, swing] = walls.take_power();
+    const double duration = static_cast<double>(batch_steps) * dt;
+    result.totals.add(t);
+    const double per = 1.0 / (scene.powder_mass * duration);  // paper Eq. 10 per unit time
+    const double e_normal = t.total_energy(ImpactSpeed::normal) * per, e_full = t.total_energy(ImpactSpeed::full) * per;
+    result.batches.push_back({duration, run.impact_speed == ImpactSpeed::normal ? e_normal : e_full, e_normal, e_full,
+                              tumbling / static_cast<double>(batch_steps), swing / static_cast<double>(batch_steps),
+                              t.total_collisions()});
+    result.sampled_time += duration;
+  }
+  result.stepping_wall_time = omp_get_wtime() - t_start;
+
+  // Reduce the batches.
+  result.specific_impact_energy = batch_mean(result.batches, &BatchRecord::specific_impact_energy);
+  result.power = batch_mean(result.batches, &BatchRecord::power);
+  result.swing_power = batch_mean(result.batches, &BatchRecord::swing_power);
+  result.specific_impact_energy_normal = batch_mean(result.batches, &BatchRecord::specific_impact_energy_normal);
+  result.specific_impact_energy_full = batch_mean(result.batches, &BatchRecord::specific_impact_energy_full);
+  result.impact_energy = result.totals.total_energy(run.impact_speed);
+  result.steps = engine.step_count();
+  result.particle_steps_per_second =
+      static_cast<double>(result.steps) * static_cast<double>(p.size()) / result.stepping_wall_time;
+  result.stage_times = engine.stage_times();
+  result.neighbour_builds = engine.neighbours().builds();
+  result.max_overlap_ratio = engine.max_overlap_ratio();
+  result.tensile_clamps = engine.tensile_clamps();
+  result.contacts_per_ball = 2.0 * static_cast<double>(engine.touching_pairs()) / static_cast<double>(p.size());
+  return result;
+}
+
+using Runner = MillResult (*)(const MillScene&, const SnapshotSink&);
+
+// The table of specialised steps: one instance per (law, fins, rocking), picked once per scene.
+template <class Law>
+Runner pick(bool fins, bool rocking) {
+  if (fins) return rocking ? &run_specialised<Law, true, true> : &run_specialised<Law, true, false>;
+  return rocking ? &run_specialised<Law, false, true> : &run_specialised<Law, false, false>;
+}
+
+}  // namespace
+
+MillResult run_mill(const MillScene& scene, const SnapshotSink& snapshots) {
+  const bool fins = scene.pot.fins.present();
+  const bool rocking = scene.rocking.has_value() && scene.rocking->amplitude > 0.0;
+  const Runner runner = scene.law == dem::ContactLaw::linear_voigt ? pick<dem::LinearVoigt>(fins, rocking)
+                                                                    : pick<dem::HertzMindlin>(fins, rocking);
+  return runner(scene, snapshots);
+}
+
+}  // namespace millopt::mill

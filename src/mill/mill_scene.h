@@ -1,0 +1,56 @@
+#pragma once
+// A resolved mill scene: everything one DEM evaluation needs, in SI units, defaults filled in.
+// Built and validated by the scene reader (src/io); the physics below never sees JSON.
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include "dem/contact_params.h"
+#include "mill/impact_ledger.h"
+#include "mill/pot_geometry.h"
+#include "mill/pot_motion.h"
+
+namespace millopt::mill {
+
+struct BallCharge {
+  double diameter = 0.015;        // [m]
+  int count = 0;                  // number of balls
+  double density = 3452.0;        // [kg/m^3] (paper Table 1)
+  dem::ElasticMaterial material;  // paper Table 1 defaults
+  double friction = 0.8;          // ball-ball Coulomb coefficient (paper Table 1)
+  double bed_porosity = 0.4;      // of the settled charge, for the filling fraction J
+};
+
+struct WallSurface {
+  dem::ElasticMaterial material;
+  double friction = 0.8;  // ball-wall (and ball-fin) Coulomb coefficient
+};
+
+struct RunSettings {
+  double time_step = 1e-5;          // [s] (paper Table 1: 10 us)
+  double settle_time = 0.5;         // charge settles in the resting pot for this long [s]
+  double warmup_revolutions = 1.0;  // discarded after spin-up
+  int sample_revolutions = 3;       // sampled window (>= 2: the batches give the standard error)
+  std::uint32_t seed = 1;           // initial placement
+  int threads = 1;
+  ImpactSpeed impact_speed = ImpactSpeed::full;  // which speed E_W uses (both are recorded)
+  double neighbour_skin = 0.0;      // [m]; 0 = 0.2 x ball radius
+};
+
+struct MillScene {
+  PotGeometry pot;
+  double speed_rpm = 0.0;          // tumbling speed N
+  std::optional<Rocking> rocking;  // absent: a plain tumbling mill
+  BallCharge balls;
+  WallSurface wall;
+  double powder_mass = 0.0;        // W of Eq. 10 [kg]
+  dem::ContactLaw law = dem::ContactLaw::linear_voigt;
+  double damping_ratio = 1.0;      // zeta, resolved from "critical" or a restitution
+  RunSettings run;
+  std::vector<double> snapshot_times;  // [s] after spin-up; empty: no snapshots
+
+  double critical_speed() const { return critical_speed_rpm(pot.diameter); }  // [rpm]
+  double revolution_period() const { return 60.0 / speed_rpm; }                // [s]
+};
+
+}  // namespace millopt::mill

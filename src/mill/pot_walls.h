@@ -1,0 +1,131 @@
+#pragma once
+// The pot as a boundary of the DEM step: shell, end plates and fins, handled analytically in the
+// pot frame (no mesh). Instantiated per scene with or without fins and rocking, so a smooth
+// tumbling pot runs none of the fin or swing arithmetic.
+//
+// Each ball has fixed history slots: 0 shell, 1 end plate -z, 2 end plate +z, 3.. the fins.
+// Every contact also adds the power the pot delivers to the charge, F_on_ball . v_wall, split into
+// the tumbling part (Omega axis x r) and the swing part (theta' e_x x r), in per-thread tallies.
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "dem/particles.h"
+#include "dem/wall_contact.h"
+#include "mill/pot_geometry.h"
+#include "mill/pot_motion.h"
+
+namespace millopt::mill {
+
+using dem::ContactKind;
+using dem::SurfaceContact;
+
+struct PowerTally {
+  double tumbling = 0.0;  // sum over steps of F . v [W steps]
+  double swing = 0.0;
+  char pad[48];           // keep threads' tallies on separate cache lines
+};
+
+template <bool HasFins, bool HasRocking>
+class PotWalls {
+ public:
+  static constexpr int first_fin_slot = 3;
+
+  PotWalls(const PotGeometry& pot, const PotMotion& motion, const dem::ContactParams& ball_wall, std::size_t balls,
+           int threads)
+      : pot_(pot), motion_(motion), params_(ball_wall), power_(threads) {
+    history_.resize(balls, first_fin_slot + (HasFins ? pot.fins.count : 0));
+    for (int k = 0; k < (HasFins ? pot.fins.count : 0); ++k) {
+      fin_cos_.push_back(std::cos(pot.fin_angle(k)));
+      fin_sin_.push_back(std::sin(pot.fin_angle(k)));
+    }
+  }
+
+  void begin_force_evaluation(double time) { pose_ = motion_.template pose<HasRocking>(time); }
+  // Replaces the motion, e.g. to start the pot turning once the charge has settled.
+  void start_motion(const PotMotion& motion) { motion_ = motion; }
+  void permute(const std::vector<std::uint32_t>& order) { history_.permute(order); }
+  const char* escape_cause() const {
+    return "ball left the pot (its centre crossed a wall or entered a fin): contact too soft for the impact speed, "
+           "or the time step too large";
+  }
+  const PotPose& pose() const { return pose_; }
+
+  // Power tallies summed in thread order, then cleared. Returns {tumbling, swing} in W x steps.
+  std::pair<double, double> take_power() {
+    double a = 0, b = 0;
+    for (auto& t : power_) {
+      a += t.tumbling;
+      b += t.swing;
+      t.tumbling = t.swing = 0.0;
+    }
+    return {a, b};
+  }
+
+  template <class Law, class Sink>
+  bool add_forces(std::size_t i, const dem::Particles& p, double dt, Vec3& force, Vec3& torque, int thread,
+                  Sink& sink) {
+    const Mat3& Q = pose_.orientation;
+    const Vec3 x = p.position(i);
+    const Vec3 c = Q.transpose() * x;  // ball centre in the pot frame
+    const double r = p.radius[i], R = pot_.radius(), half_length = 0.5 * pot_.length;
+    const std::size_t base = i * static_cast<std::size_t>(history_.slots_per_ball);
+    bool inside = true;
+    auto apply = [&](const SurfaceContact& pot_contact, std::size_t slot, ContactKind kind) {
+      SurfaceContact w{Q * pot_contact.normal, pot_contact.overlap, Q * pot_contact.point};
+      if (pot_contact.overlap > r) inside = false;
+      const Vec3 wall_velocity = pose_.angular_velocity.cross(w.point);
+      const dem::WallForce f = dem::wall_contact_force<Law>(params_, w, p.velocity(i), p.angular_velocity(i), r,
+                                                            p.mass[i], wall_velocity, dt, history_, slot, kind,
+                                                            thread, sink);
+      force += f.force;
+      torque += f.torque;
+      power_[thread].tumbling += f.force.dot((pose_.spin_rate * pose_.axis).cross(w.point));
+      if constexpr (HasRocking) power_[thread].swing += f.force.dot((pose_.swing_rate * Vec3::UnitX()).cross(w.point));
+    };
+
+    SurfaceContact sc;
+    // Shell.
+    if (dem::cylinder_inside_contact(c, r, R, sc)) apply(sc, base, ContactKind::ball_wall);
+    else history_.release(base);
+    // End plates.
+    if (dem::plane_contact(c, r, Vec3::UnitZ(), -half_length, sc)) apply(sc, base + 1, ContactKind::ball_wall);
+    else history_.release(base + 1);
+    if (dem::plane_contact(c, r, -Vec3::UnitZ(), -half_length, sc)) apply(sc, base + 2, ContactKind::ball_wall);
+    else history_.release(base + 2);
+    // Fins: boxes in each fin's own frame (u radial, s tangential, z axial), reaching into the
+    // shell so that only their inner face, sides, edges and corners can be touched.
+    if constexpr (HasFins) {
+      const double rho2 = c.x() * c.x() + c.y() * c.y();
+      const double reach = R - pot_.fins.height - r;
+      const bool near_fins = reach <= 0.0 || rho2 > reach * reach;
+      const double hw = 0.5 * pot_.fins.width;
+      const Vec3 lo(R - pot_.fins.height, -hw, -half_length), hi(R + pot_.fins.width, hw, half_length);
+      for (int k = 0; k < static_cast<int>(fin_cos_.size()); ++k) {
+        const std::size_t slot = base + first_fin_slot + k;
+        const double cs = fin_cos_[k], sn = fin_sin_[k];
+        const Vec3 local(cs * c.x() + sn * c.y(), -sn * c.x() + cs * c.y(), c.z());
+        if (near_fins && dem::box_contact(local, r, lo, hi, sc)) {
+          // Back to the pot frame: rotate by the fin angle.
+          const Vec3 n(cs * sc.normal.x() - sn * sc.normal.y(), sn * sc.normal.x() + cs * sc.normal.y(), sc.normal.z());
+          const Vec3 q(cs * sc.point.x() - sn * sc.point.y(), sn * sc.point.x() + cs * sc.point.y(), sc.point.z());
+          apply(SurfaceContact{n, sc.overlap, q}, slot, ContactKind::ball_fin);
+        } else {
+          history_.release(slot);
+        }
+      }
+    }
+    return inside;
+  }
+
+ private:
+  const PotGeometry pot_;
+  PotMotion motion_;
+  const dem::ContactParams params_;
+  dem::WallHistory history_;
+  std::vector<double> fin_cos_, fin_sin_;
+  std::vector<PowerTally> power_;
+  PotPose pose_{Mat3::Identity(), Vec3::Zero(), Vec3::UnitZ(), 0.0, 0.0};
+};
+
+}  // namespace millopt::mill
