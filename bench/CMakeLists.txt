@@ -1,1 +1,3 @@
-# Benchmarks: see bench_dem.cpp
+# Benchmarks (Google Benchmark). Run: build/bench/dem_bench --benchmark_repetitions=5
+add_executable(dem_bench dem_bench.cpp)
+target_link_libraries(dem_bench PRIVATE millopt_dem benchmark::benchmark)

@@ -6,7 +6,9 @@ function(millopt_add_test name)
   add_executable(${name} ${T_SOURCES})
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest_main)
-  gtest_discover_tests(${name} PROPERTIES LABELS "${T_LABELS}" DISCOVERY_TIMEOUT 60)
+  # Suites named *Slow get the label `slow`, which scripts/test leaves out by default.
+  gtest_discover_tests(${name} TEST_FILTER "-*Slow.*" PROPERTIES LABELS "${T_LABELS}" DISCOVERY_TIMEOUT 60)
+  gtest_discover_tests(${name} TEST_FILTER "*Slow.*" TEST_SUFFIX ".slow" PROPERTIES LABELS "slow" DISCOVERY_TIMEOUT 60)
 endfunction()
 
 millopt_add_test(dem_physics_test LABELS physics
@@ -15,3 +17,14 @@ millopt_add_test(dem_physics_test LABELS physics
 millopt_add_test(dem_engine_test LABELS engine
   SOURCES dem/contact_params_test.cpp dem/neighbor_list_test.cpp dem/determinism_test.cpp dem/input_checks_test.cpp
   LIBS millopt_dem)
+millopt_add_test(mill_test LABELS mill
+  SOURCES mill/mill_kinematics_test.cpp mill/impact_ledger_test.cpp mill/mill_run_test.cpp
+  LIBS millopt_mill)
+
+add_test(NAME cli.bad_scene_inputs
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/bad_inputs.sh $<TARGET_FILE:millopt> ${CMAKE_CURRENT_SOURCE_DIR}/inputs/bad)
+set_tests_properties(cli.bad_scene_inputs PROPERTIES LABELS "cli")
+millopt_add_test(io_test LABELS io
+  SOURCES io/shipped_scenes_test.cpp
+  LIBS millopt_io)
+target_compile_definitions(io_test PRIVATE MILLOPT_STUDIES_DIR="${CMAKE_SOURCE_DIR}/studies")

@@ -30,6 +30,11 @@ JsonNode JsonNode::parse(const std::string& text, const std::string& file) {
     const auto pos = what.find("syntax error");
     if (pos != std::string::npos) what = what.substr(pos);
     throw InputError(file, "", "not valid JSON at line " + std::to_string(line) + ", column " + std::to_string(col) + ": " + what);
+  } catch (const nlohmann::json::exception& e) {
+    // e.g. a number beyond double range: not a value anyone means
+    std::string what = e.what();
+    const auto pos = what.find(']');
+    throw InputError(file, "", "not valid JSON: " + (pos == std::string::npos ? what : what.substr(pos + 2)));
   }
 }
 

@@ -99,12 +99,14 @@ MillResult run_specialised(const MillScene& scene, const SnapshotSink& snapshots
   ledger.take();
   walls.take_power();
 
-  // Sample: batches of one revolution, or one swing period for a rocking mill.
-  double batch_time = scene.revolution_period();
+  // Sample: batches of one revolution, or for a rocking mill of one swing period, enough of
+  // them (at least 2) to cover the requested revolutions.
+  double batch_time = run.batch_revolutions * scene.revolution_period();
   int batches = run.sample_revolutions;
   if (HasRocking) {
-    batch_time = 1.0 / rocking.frequency;
-    batches = std::max(2, static_cast<int>(std::ceil(run.sample_revolutions * scene.revolution_period() / batch_time)));
+    const double swing_period = 1.0 / rocking.frequency;
+    batches = std::max(2, static_cast<int>(std::ceil(run.sample_revolutions * scene.revolution_period() / swing_period)));
+    batch_time = run.batch_revolutions * swing_period;
   }
   const long batch_steps = steps_for(batch_time);
   for (int b = 0; b < batches; ++b) {

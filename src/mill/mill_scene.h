@@ -35,6 +35,9 @@ struct RunSettings {
   int threads = 1;
   ImpactSpeed impact_speed = ImpactSpeed::full;  // which speed E_W uses (both are recorded)
   double neighbour_skin = 0.0;      // [m]; 0 = 0.2 x ball radius
+  // Length of one sampling batch in revolutions (not a scene key: short probes and tests use
+  // it); a rocking mill's batches are swing periods regardless.
+  double batch_revolutions = 1.0;
 };
 
 struct MillScene {

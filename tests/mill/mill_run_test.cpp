@@ -1,0 +1,119 @@
+// Whole mill runs on small scenes, against statics and simple mechanics.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "mill/mill_run.h"
+#include "scenes.h"
+
+namespace millopt::mill {
+namespace {
+
+// World position of a snapshot ball: the pot has turned by Omega t since spin-up.
+dem::Vec3 to_world(const MillScene& s, const Snapshot& snap, std::size_t i) {
+  const double phi = rpm_to_rad_per_s(s.speed_rpm) * snap.time;
+  const dem::Vec3& p = snap.position[i];
+  return {std::cos(phi) * p.x() - std::sin(phi) * p.y(), std::sin(phi) * p.x() + std::cos(phi) * p.y(), p.z()};
+}
+
+std::vector<double> snapshot_times(const MillScene& s, int count) {
+  std::vector<double> t;
+  const double from = s.run.warmup_revolutions * s.revolution_period();
+  const double to = from + s.run.sample_revolutions * s.revolution_period();
+  for (int k = 0; k < count; ++k) t.push_back(from + (to - from) * (k + 0.5) / count);
+  return t;
+}
+
+TEST(MillRun, SingleBallTurnsWithThePotWithoutCollisions) {
+  // One ball on the shell of a slowly turning smooth pot. Without rolling resistance it rolls
+  // without slipping and, kicked by the spin-up, swings about the bottom as a rolling pendulum
+  // (omega^2 = 5 g / (7 (R - r))) with no dissipation: it never leaves the wall.
+  MillScene s = testing::lab_scene(1, 0.2, false);
+  s.snapshot_times = snapshot_times(s, 16);
+  std::vector<Snapshot> snaps;
+  const MillResult r = run_mill(s, [&](const Snapshot& x) { snaps.push_back(x); });
+  // The one contact with the shell never ends: no onsets, so E_W is exactly zero.
+  EXPECT_EQ(r.totals.total_collisions(), 0);
+  EXPECT_EQ(r.specific_impact_energy.mean, 0.0);
+  // Rolling without slip dissipates nothing: the mean drive power vanishes.
+  EXPECT_LT(std::abs(r.power.mean), 1e-5);
+  ASSERT_EQ(snaps.size(), 16u);
+  const double wall_speed = rpm_to_rad_per_s(s.speed_rpm) * s.pot.radius();
+  const double pendulum = std::sqrt(5 * standard_gravity / (7 * (s.pot.radius() - 0.005)));
+  double mean_angle = 0;
+  for (const auto& snap : snaps) {
+    const dem::Vec3 w = to_world(s, snap, 0);
+    EXPECT_NEAR(std::hypot(w.x(), w.y()), s.pot.radius() - 0.5 * s.balls.diameter, 1e-4) << "on the wall";
+    // The swing is bounded by the kick: amplitude <= wall speed / ((R - r) omega).
+    EXPECT_LT(std::abs(std::atan2(w.x(), -w.y())), 1.2 * wall_speed / ((s.pot.radius() - 0.005) * pendulum));
+    EXPECT_LT(snap.speed[0], 1.2 * wall_speed);
+    mean_angle += std::atan2(w.x(), -w.y()) / 16;
+  }
+  EXPECT_LT(std::abs(mean_angle), 0.05) << "it swings about the bottom";
+  // Seen from the pot, it travels round the wall at -Omega (up to the swing).
+  double travelled = 0;
+  for (std::size_t k = 1; k < snaps.size(); ++k) {
+    const auto& p0 = snaps[k - 1].position[0];
+    const auto& p1 = snaps[k].position[0];
+    travelled += std::remainder(std::atan2(p1.y(), p1.x()) - std::atan2(p0.y(), p0.x()), 2 * M_PI);
+  }
+  const double expected = -rpm_to_rad_per_s(s.speed_rpm) * (snaps.back().time - snaps.front().time);
+  EXPECT_NEAR(travelled, expected, 0.3);
+}
+
+TEST(MillRun, DrivePowerBalancesTheGravityTorqueOfTheLiftedBed) {
+  // Steady state: the wall torque on the charge equals M g x_cm (x_cm the horizontal offset of
+  // its centre of mass), so P = M g x_cm Omega. The bed is dragged up the +x side for Omega > 0.
+  MillScene s = testing::lab_scene(150, 0.5, false);
+  s.snapshot_times = snapshot_times(s, 40);
+  double x_cm = 0;
+  const MillResult r = run_mill(s, [&](const Snapshot& snap) {
+    double x = 0;
+    for (std::size_t i = 0; i < snap.ball.size(); ++i) x += to_world(s, snap, i).x();
+    x_cm += x / static_cast<double>(snap.ball.size()) / 40.0;
+  });
+  const double M = s.balls.count * M_PI / 6 * std::pow(s.balls.diameter, 3) * s.balls.density;
+  const double expected = M * standard_gravity * x_cm * rpm_to_rad_per_s(s.speed_rpm);
+  EXPECT_GT(x_cm, 0.1 * s.pot.radius()) << "the bed is lifted on the rising side";
+  EXPECT_GT(r.power.mean, 0.0);
+  EXPECT_NEAR(r.power.mean / expected, 1.0, 0.1);
+  EXPECT_GT(r.power.stderr_, 0.0);
+  EXPECT_LT(r.power.stderr_, 0.1 * r.power.mean);
+}
+
+double fraction_above_axis(bool fins) {
+  MillScene s = testing::lab_scene(120, 0.8, fins);
+  s.balls.friction = 0.0;
+  s.wall.friction = 0.0;
+  s.snapshot_times = snapshot_times(s, 20);
+  double above = 0, total = 0;
+  run_mill(s, [&](const Snapshot& snap) {
+    for (std::size_t i = 0; i < snap.ball.size(); ++i) {
+      above += to_world(s, snap, i).y() > 0 ? 1 : 0;
+      total += 1;
+    }
+  });
+  return above / total;
+}
+
+TEST(MillRun, FinsLiftBallsThatASmoothFrictionlessWallWouldNot) {
+  EXPECT_EQ(fraction_above_axis(false), 0.0);
+  EXPECT_GT(fraction_above_axis(true), 0.01);
+}
+
+TEST(MillRun, SameSeedAndThreadsGiveIdenticalResults) {
+  MillScene s = testing::lab_scene(100, 0.8, true);
+  s.run.threads = 2;
+  s.run.settle_time = 0.1;
+  s.run.warmup_revolutions = 0.2;
+  const MillResult a = run_mill(s), b = run_mill(s);
+  EXPECT_EQ(a.specific_impact_energy.mean, b.specific_impact_energy.mean);
+  EXPECT_EQ(a.power.mean, b.power.mean);
+  EXPECT_EQ(a.totals.total_collisions(), b.totals.total_collisions());
+  EXPECT_GT(a.totals.collisions[static_cast<int>(dem::ContactKind::ball_fin)], 0);
+  s.run.seed = 2;
+  EXPECT_NE(run_mill(s).totals.total_collisions(), a.totals.total_collisions()) << "the seed changes the packing";
+}
+
+}  // namespace
+}  // namespace millopt::mill

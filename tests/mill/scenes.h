@@ -1,0 +1,27 @@
+#pragma once
+// Small mill scenes for the tests, built directly (no JSON).
+#include "mill/mill_scene.h"
+
+namespace millopt::mill::testing {
+
+// A 12 cm lab pot with 10 mm balls and the paper's Table 1 materials.
+inline MillScene lab_scene(int balls, double fraction_of_critical, bool fins) {
+  MillScene s;
+  s.pot.diameter = 0.12;
+  s.pot.length = 0.05;
+  if (fins) s.pot.fins = {3, 0.010, 0.006};
+  s.speed_rpm = fraction_of_critical * critical_speed_rpm(s.pot.diameter);
+  s.balls.diameter = 0.010;
+  s.balls.count = balls;
+  s.powder_mass = 0.1;
+  // Softer than Table 1 (5e7 Pa) so that 10 us steps resolve a contact in about 7 steps.
+  s.balls.material.youngs_modulus = 5e7;
+  s.wall.material.youngs_modulus = 5e7;
+  s.run.time_step = 1e-5;
+  s.run.settle_time = 0.2;
+  s.run.warmup_revolutions = 0.5;
+  s.run.sample_revolutions = 2;
+  return s;
+}
+
+}  // namespace millopt::mill::testing
