@@ -25,3 +25,13 @@ add_executable(millopt
   cli/main.cpp
   cli/simulate_command.cpp)
 target_link_libraries(millopt PRIVATE millopt_io CLI11::CLI11)
+
+# Grinding kinetics: needs only E_W values, no DEM.
+add_library(millopt_grinding
+  grinding/kinetics.cpp
+  grinding/kp_relation.cpp)
+target_include_directories(millopt_grinding PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(millopt_grinding PUBLIC Eigen3::Eigen)
+# gcc 12 with -march=native flags Eigen's AVX-512 intrinsics (a false positive inside
+# avx512fintrin.h, GCC bug 105593); keep the warning everywhere else.
+target_compile_options(millopt_grinding PRIVATE -Wno-maybe-uninitialized)

@@ -28,3 +28,7 @@ millopt_add_test(io_test LABELS io
   SOURCES io/shipped_scenes_test.cpp
   LIBS millopt_io)
 target_compile_definitions(io_test PRIVATE MILLOPT_STUDIES_DIR="${CMAKE_SOURCE_DIR}/studies")
+millopt_add_test(grinding_test LABELS physics
+  SOURCES grinding/kinetics_test.cpp
+  LIBS millopt_grinding)
+target_compile_options(grinding_test PRIVATE -Wno-maybe-uninitialized)
