@@ -32,3 +32,5 @@ millopt_add_test(grinding_test LABELS physics
   SOURCES grinding/kinetics_test.cpp
   LIBS millopt_grinding)
 target_compile_options(grinding_test PRIVATE -Wno-maybe-uninitialized)
+add_test(NAME cli.simulate_outputs COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/simulate_outputs.sh $<TARGET_FILE:millopt>)
+set_tests_properties(cli.simulate_outputs PROPERTIES LABELS "cli")

@@ -108,7 +108,20 @@ class Engine {
   }
 
   void rebuild() {
-    list_.build(p_, [this](const std::vector<std::uint32_t>& order) { boundary_.permute(order); });
+    try {
+      list_.build(p_, [this](const std::vector<std::uint32_t>& order) { boundary_.permute(order); });
+    } catch (const std::runtime_error& e) {
+      // Balls flung far apart within one step: the grid cannot hold them. Name the one that moved most.
+      std::size_t worst = 0;
+      double worst_speed = -1;
+      for (std::size_t i = 0; i < p_.size(); ++i) {
+        const double v2 = p_.vx[i] * p_.vx[i] + p_.vy[i] * p_.vy[i] + p_.vz[i] * p_.vz[i];
+        if (!(v2 <= worst_speed)) { worst_speed = v2; worst = i; }
+      }
+      throw NumericalFailure({step_, time_, p_.id[worst], "position",
+                              std::string("balls flung apart in one step (") + e.what() + ")",
+                              "reduce run.time_step (use \"auto\") or check the contact stiffness"});
+    }
     for (auto& a : acc_)
       for (auto* v : {&a.fx, &a.fy, &a.fz, &a.tx, &a.ty, &a.tz}) v->resize(p_.size());
   }
