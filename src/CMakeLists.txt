@@ -18,12 +18,16 @@ add_library(millopt_io
   io/scene_json.cpp
   io/summary_json.cpp
   io/atomic_file.cpp
-  io/snapshot_writer.cpp)
-target_link_libraries(millopt_io PUBLIC millopt_mill nlohmann_json::nlohmann_json)
+  io/snapshot_writer.cpp
+  io/calibration_json.cpp
+  io/plot.cpp)
+target_link_libraries(millopt_io PUBLIC millopt_mill millopt_grinding nlohmann_json::nlohmann_json)
 
 add_executable(millopt
   cli/main.cpp
-  cli/simulate_command.cpp)
+  cli/simulate_command.cpp
+  cli/calibrate_command.cpp
+  cli/dem_cache.cpp)
 target_link_libraries(millopt PRIVATE millopt_io CLI11::CLI11)
 
 # Grinding kinetics: needs only E_W values, no DEM.

@@ -35,3 +35,6 @@ millopt_add_test(grinding_test LABELS physics
 target_compile_options(grinding_test PRIVATE -Wno-maybe-uninitialized)
 add_test(NAME cli.simulate_outputs COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/simulate_outputs.sh $<TARGET_FILE:millopt>)
 set_tests_properties(cli.simulate_outputs PROPERTIES LABELS "cli")
+add_test(NAME cli.calibrate_predict
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/calibrate_predict.sh $<TARGET_FILE:millopt> ${CMAKE_CURRENT_SOURCE_DIR}/inputs/calibration-tiny.json)
+set_tests_properties(cli.calibrate_predict PROPERTIES LABELS "cli")

@@ -6,6 +6,7 @@
 
 #include "build_info.h"
 #include "cli/exit_codes.h"
+#include "cli/calibrate_command.h"
 #include "cli/simulate_command.h"
 
 int main(int argc, char** argv) {
@@ -13,6 +14,8 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string(millopt::build_info::version) + " (" + millopt::build_info::git_describe + ")");
   app.require_subcommand(1);
   millopt::cli::add_simulate_command(app);
+  millopt::cli::add_calibrate_command(app);
+  millopt::cli::add_predict_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::RuntimeError& e) {

@@ -60,6 +60,7 @@ int simulate(const SimulateOptions& o) {
     io::write_file_atomically(out + "/summary.json", io::failure_json(scene, e.report()).dump(2) + "\n");
     return exit_numerical_failure;
   }
+  io::prepare_output_directory(out);  // again: an hour-long run must not lose its result to a removed directory
   io::write_file_atomically(out + "/summary.json", io::summary_json(scene, result).dump(2) + "\n");
   for (const auto& w : result.warnings) std::printf("warning: %s\n", w.c_str());
   std::printf("E_W   = %.4g +- %.2g J/(kg s)  (%s relative speed)\n", result.specific_impact_energy.mean,

@@ -31,6 +31,20 @@ double KpRelation::slope(double e) const {
   return form == KpForm::power_law ? a * b * std::pow(e, b - 1) : a;
 }
 
+double KpRelation::kp_fit_stderr(double e) const {
+  switch (form) {
+    case KpForm::proportional: return e * a_stderr;
+    case KpForm::linear:
+      return std::sqrt(std::max(0.0, e * e * a_stderr * a_stderr + b_stderr * b_stderr + 2 * e * ab_covariance));
+    case KpForm::power_law: {
+      // ln Kp = ln a + b ln E: var = var(ln a) + ln^2 E var(b) + 2 ln E cov.
+      const double l = std::log(e), var_ln_a = (a_stderr / a) * (a_stderr / a);
+      return kp(e) * std::sqrt(std::max(0.0, var_ln_a + l * l * b_stderr * b_stderr + 2 * l * ab_covariance));
+    }
+  }
+  return 0;
+}
+
 KpRelation::Range KpRelation::range_of(double e) const {
   if (e >= fitted_min && e <= fitted_max) return Range::inside;
   if (e >= fitted_min / far_outside_factor && e <= fitted_max * far_outside_factor) return Range::extrapolated;
@@ -82,6 +96,7 @@ KpRelation fit_kp_relation(const std::vector<double>& e, const std::vector<doubl
     }
   }
   if (params == 2) {
+    r.ab_covariance = cov(0, 1);
     r.b_ci95[0] = r.b - t * r.b_stderr;
     r.b_ci95[1] = r.b + t * r.b_stderr;
   }

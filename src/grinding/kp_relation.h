@@ -19,6 +19,7 @@ struct KpRelation {
   KpForm form = KpForm::proportional;
   double a = 0, b = 0;                // coefficients (b unused for proportional)
   double a_stderr = 0, b_stderr = 0;  // standard errors
+  double ab_covariance = 0;           // of (a, b); for the power law of (ln a, b)
   double a_ci95[2] = {0, 0}, b_ci95[2] = {0, 0};
   double r_squared = 0;               // on Kp
   std::vector<double> residuals;      // measured - fitted Kp
@@ -27,6 +28,8 @@ struct KpRelation {
   double kp(double specific_impact_energy) const;
   // d Kp / d E_W, for carrying E_W's standard error into Kp.
   double slope(double specific_impact_energy) const;
+  // Standard error of the fitted Kp at E_W from the coefficients' covariance (no E_W error).
+  double kp_fit_stderr(double specific_impact_energy) const;
 
   enum class Range { inside, extrapolated, far_outside };
   Range range_of(double specific_impact_energy) const;

@@ -1,6 +1,7 @@
 #include "io/scene_json.h"
 
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 
 #include "dem/contact_params.h"
@@ -221,4 +222,17 @@ nlohmann::json scene_derived_json(const MillScene& s) {
           {"fins", s.pot.fins.present()}};
 }
 
+}  // namespace millopt::io
+
+namespace millopt::io {
+std::string scene_hash(const mill::MillScene& scene) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (unsigned char c : scene_to_json(scene).dump()) {
+    h ^= c;
+    h *= 1099511628211ull;
+  }
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
+  return buf;
+}
 }  // namespace millopt::io

@@ -20,3 +20,8 @@ nlohmann::json scene_to_json(const mill::MillScene& scene);
 nlohmann::json scene_derived_json(const mill::MillScene& scene);
 
 }  // namespace millopt::io
+
+namespace millopt::io {
+// A short hash of the resolved scene (FNV-1a 64 of its canonical JSON), naming cached DEM runs.
+std::string scene_hash(const mill::MillScene& scene);
+}  // namespace millopt::io

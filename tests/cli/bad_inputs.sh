@@ -1,15 +1,17 @@
 #!/usr/bin/env bash
-# Runs every case of tests/inputs/bad/ through `millopt simulate`: each must exit 2, name its
-# file and the expected fragment (file: /json/path: message) on stderr, and write nothing.
+# Runs every case of tests/inputs/bad/ through `millopt simulate` (scene-*) or `millopt calibrate`
+# (calibration-*): each must exit 2, name its file and the expected fragment
+# (file: /json/path: message) on stderr, and write nothing.
 set -u
 millopt=$1
 corpus=$2
 failed=0 passed=0
-for input in "$corpus"/scene-*.json; do
+for input in "$corpus"/scene-*.json "$corpus"/calibration-*.json; do
+  case $(basename "$input") in scene-*) command=simulate ;; *) command=calibrate ;; esac
   expect_file=${input%.json}.expect
   expected=$(cat "$expect_file")
   out=$(mktemp -d)/never-created
-  err=$("$millopt" simulate "$input" --out "$out" 2>&1 >/dev/null)
+  err=$("$millopt" $command "$input" --out "$out" 2>&1 >/dev/null)
   rc=$?
   problem=""
   [[ $rc -eq 2 ]] || problem="exit status $rc, expected 2"

@@ -1,0 +1,144 @@
+#include "io/calibration_json.h"
+
+#include <cmath>
+#include <filesystem>
+
+#include "io/scene_json.h"
+
+namespace millopt::io {
+
+namespace {
+
+grinding::KpForm form_of(const std::string& s) {
+  if (s == "linear") return grinding::KpForm::linear;
+  if (s == "power_law") return grinding::KpForm::power_law;
+  return grinding::KpForm::proportional;
+}
+
+grinding::GrindingCurve read_curve(const JsonNode& n) {
+  n.expect_object({"time", "d50", "time_unit"});
+  double to_seconds = 1.0;
+  if (const auto u = n.find("time_unit")) to_seconds = u->string({"s", "min", "h"}) == "s" ? 1.0 : (u->raw() == "min" ? 60.0 : 3600.0);
+  grinding::GrindingCurve c;
+  const auto times = n.at("time").elements();
+  const auto sizes = n.at("d50").elements();
+  if (times.size() != sizes.size())
+    n.at("d50").fail("as many D50 values as times (" + std::to_string(times.size()) + ")");
+  if (times.size() < 3) n.at("time").fail("t = 0 and at least two later times");
+  double previous = -1;
+  for (const auto& t : times) {
+    const double v = t.number("a time, strictly increasing, starting at 0", [&](double x) {
+      return previous < 0 ? x == 0 : x > previous;
+    });
+    previous = v;
+    c.time.push_back(v * to_seconds);
+  }
+  double d0 = 0;
+  for (std::size_t k = 0; k < sizes.size(); ++k) {
+    const double v = sizes[k].number(k == 0 ? "a positive median size D_0 in m (below 0.1 m)"
+                                            : "a positive median size in m, at most D_0 (grinding does not coarsen)",
+                                     [&](double x) { return x > 0 && x < 0.1 && (k == 0 || x <= d0); });
+    if (k == 0) d0 = v;
+    c.d50.push_back(v);
+  }
+  return c;
+}
+
+}  // namespace
+
+CalibrationInput load_calibration_input(const std::string& file) {
+  const JsonNode root = JsonNode::load_file(file);
+  root.expect_object({"form", "limit_ratio", "fit_limit", "illustrative", "source", "experiments"});
+  CalibrationInput in;
+  in.file = file;
+  if (const auto f = root.find("form")) in.form = form_of(f->string({"proportional", "linear", "power_law"}));
+  in.limit_ratio = number_or(root, "limit_ratio", in.limit_ratio, "a grinding limit ratio D_l/D_0 in [0, 1)",
+                             [](double v) { return v >= 0 && v < 1; });
+  if (const auto f = root.find("fit_limit")) in.fit_limit = f->boolean();
+  if (const auto f = root.find("illustrative")) in.illustrative = f->boolean();
+  if (const auto s = root.find("source")) {
+    if (!s->is_string()) s->fail("a text naming where the data come from");
+    in.source = s->raw().get<std::string>();
+  }
+  const auto experiments = root.at("experiments").elements();
+  const std::size_t needed = in.form == grinding::KpForm::proportional ? 2 : 3;
+  if (experiments.size() < needed)
+    root.at("experiments").fail("at least " + std::to_string(needed) + " experiments for the " +
+                                grinding::kp_form_name(in.form) + " form");
+  const std::filesystem::path base = std::filesystem::path(file).parent_path();
+  for (const auto& e : experiments) {
+    e.expect_object({"name", "scene", "grinding_curve"});
+    CalibrationExperiment x;
+    x.path = e.path();
+    const JsonNode name = e.at("name");
+    if (!name.is_string() || name.raw().get<std::string>().empty()) name.fail("a non-empty name");
+    x.name = name.raw().get<std::string>();
+    const JsonNode scene = e.at("scene");
+    if (scene.is_string()) {
+      const std::string path = (base / scene.raw().get<std::string>()).string();
+      if (!std::filesystem::exists(path)) scene.fail("a scene file that exists (looked for " + path + ")");
+      x.scene = load_scene_file(path);
+      x.scene_source = path;
+    } else {
+      x.scene = read_scene(scene);
+      x.scene_source = "<inline>";
+    }
+    x.curve = read_curve(e.at("grinding_curve"));
+    // The limit must lie below every measured size (unless it is fitted).
+    if (!in.fit_limit)
+      for (std::size_t k = 1; k < x.curve.d50.size(); ++k)
+        if (!(x.curve.d50[k] > in.limit_ratio * x.curve.d50[0]))
+          e.at("grinding_curve").at("d50").elements()[k].fail(
+              "a size above the grinding limit D_l = limit_ratio x D_0 = " + std::to_string(in.limit_ratio * x.curve.d50[0]) + " m");
+    in.experiments.push_back(std::move(x));
+  }
+  return in;
+}
+
+nlohmann::json kp_relation_json(const grinding::KpRelation& r) {
+  nlohmann::json c = {{"a", r.a}};
+  nlohmann::json se = {{"a", r.a_stderr}};
+  nlohmann::json ci = {{"a", {r.a_ci95[0], r.a_ci95[1]}}};
+  if (r.form != grinding::KpForm::proportional) {
+    c["b"] = r.b;
+    se["b"] = r.b_stderr;
+    ci["b"] = {r.b_ci95[0], r.b_ci95[1]};
+  }
+  return {{"form", grinding::kp_form_name(r.form)},
+          {"coefficients", c},
+          {"coefficients_stderr", se},
+          {"coefficients_ci95", ci},
+          {"coefficient_covariance_ab", r.ab_covariance},
+          {"r_squared", r.r_squared},
+          {"residuals", r.residuals},
+          {"fitted_range", {{"specific_impact_energy_min", r.fitted_min}, {"specific_impact_energy_max", r.fitted_max}}},
+          {"units", {{"kp", "s^-0.5"}, {"specific_impact_energy", "J/(kg s)"}}}};
+}
+
+Calibration load_calibration(const std::string& file) {
+  const JsonNode root = JsonNode::load_file(file);
+  Calibration c;
+  c.document = root.raw();
+  const JsonNode rel = root.at("relation");
+  c.relation.form = form_of(rel.at("form").string({"proportional", "linear", "power_law"}));
+  const JsonNode co = rel.at("coefficients");
+  const JsonNode se = rel.at("coefficients_stderr");
+  const auto finite = [](double) { return true; };
+  c.relation.a = co.at("a").number("a finite coefficient", finite);
+  c.relation.a_stderr = se.at("a").number("a standard error >= 0", [](double v) { return v >= 0; });
+  if (c.relation.form != grinding::KpForm::proportional) {
+    c.relation.b = co.at("b").number("a finite coefficient", finite);
+    c.relation.b_stderr = se.at("b").number("a standard error >= 0", [](double v) { return v >= 0; });
+    c.relation.ab_covariance = rel.at("coefficient_covariance_ab").number("a finite covariance", finite);
+  }
+  const JsonNode range = rel.at("fitted_range");
+  c.relation.fitted_min = range.at("specific_impact_energy_min").number("a positive E_W", [](double v) { return v > 0; });
+  c.relation.fitted_max = range.at("specific_impact_energy_max").number("an E_W at least the minimum",
+                                                                      [&](double v) { return v >= c.relation.fitted_min; });
+  c.limit_ratio = root.at("limit_ratio").number("a grinding limit ratio in [0, 1)", [](double v) { return v >= 0 && v < 1; });
+  c.illustrative = root.at("illustrative").boolean();
+  if (const auto s = root.find("source"); s && s->is_string()) c.source = s->raw().get<std::string>();
+  return c;
+}
+
+}  // namespace millopt::io

@@ -1,0 +1,53 @@
+#include "io/plot.h"
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <sstream>
+
+namespace millopt::io {
+
+bool gnuplot_available() { return std::system("command -v gnuplot > /dev/null 2>&1") == 0; }
+
+bool plot_png(const PlotSpec& spec, const std::string& png) {
+  if (!gnuplot_available()) return false;
+  std::ostringstream g;
+  g.precision(10);
+  const auto quoted = [](const std::string& s) {
+    std::string q;
+    for (char c : s) q += c == '"' ? '\'' : c;
+    return "\"" + q + "\"";
+  };
+  const std::string tmp = png + ".tmp.png";
+  g << "set terminal pngcairo size 900,600 noenhanced font ',11'\nset output " << quoted(tmp) << "\n"
+    << "set title " << quoted(spec.title) << "\nset xlabel " << quoted(spec.x_label) << "\nset ylabel "
+    << quoted(spec.y_label) << "\nset grid\nset key top left\n";
+  if (spec.log_x) g << "set logscale x\n";
+  if (spec.log_y) g << "set logscale y\n";
+  g << "plot ";
+  for (std::size_t k = 0; k < spec.series.size(); ++k) {
+    const Series& s = spec.series[k];
+    g << (k ? ", " : "") << "'-' using 1:2" << (s.y_error.empty() ? "" : ":3") << " with "
+      << (s.line ? "lines lw 2" : (s.y_error.empty() ? "points pt 7 ps 1.3" : "yerrorbars pt 7 ps 1.3"))
+      << " title " << quoted(s.title);
+  }
+  g << "\n";
+  for (const Series& s : spec.series) {
+    for (std::size_t i = 0; i < s.x.size(); ++i) {
+      g << s.x[i] << ' ' << s.y[i];
+      if (!s.y_error.empty()) g << ' ' << s.y_error[i];
+      g << '\n';
+    }
+    g << "e\n";
+  }
+  FILE* pipe = popen("gnuplot 2>/dev/null", "w");
+  if (!pipe) return false;
+  const std::string script = g.str();
+  std::fwrite(script.data(), 1, script.size(), pipe);
+  const bool ok = pclose(pipe) == 0 && std::filesystem::exists(tmp);
+  if (ok) std::filesystem::rename(tmp, png);
+  else std::filesystem::remove(tmp);
+  return ok;
+}
+
+}  // namespace millopt::io
