@@ -20,9 +20,10 @@ done
 check "illustrative data said so in the report" "grep -q 'ILLUSTRATIVE' '$work/cal/report.md'"
 check "no NaN (null) in calibration.json" "! grep -q null '$work/cal/calibration.json'"
 if command -v gnuplot > /dev/null; then check "Kp-E_W plot written" '[[ -s $work/cal/kp_vs_ew.png ]]'; fi
+cp "$work/cal/calibration.json" "$work/first.json"
 "$millopt" calibrate "$input" --out "$work/cal" > "$work/log2" 2>&1
 check "second run reuses the finished DEM runs" "[[ \$(grep -c 'reused finished run' '$work/log2') -eq 2 ]]"
-check "same calibration on reuse" "cmp -s <(grep -v git_describe '$work/cal/calibration.json') <(grep -v git_describe '$work/cal/calibration.json')"
+check "same calibration on reuse" "cmp -s '$work/first.json' '$work/cal/calibration.json'"
 
 summary=$(ls "$work"/cal/runs/*/summary.json | head -1)
 "$millopt" predict --calibration "$work/cal/calibration.json" --summary "$summary" --initial-d50 40e-6 --target-d50 10e-6 > "$work/p" 2>&1
