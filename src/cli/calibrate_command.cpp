@@ -33,6 +33,7 @@ struct CalibrateOptions {
 
 struct ExperimentResult {
   std::string name, hash, source;
+  bool stated = false;  // Kp given in the file, not fitted to a curve
   grinding::KpFit fit;
   SpecificImpactEnergy ew;
 };
@@ -66,7 +67,8 @@ int calibrate(const CalibrateOptions& o) {
       r.name = x.name;
       r.source = x.scene_source;
       try {
-        r.fit = grinding::fit_grinding_rate(x.curve, in.limit_ratio, in.fit_limit);  // paper Eq. 12
+        r.fit = x.stated_kp ? *x.stated_kp : grinding::fit_grinding_rate(x.curve, in.limit_ratio, in.fit_limit);  // paper Eq. 12
+        r.stated = x.stated_kp.has_value();
       } catch (const std::invalid_argument& e) {
         throw io::InputError(o.file, x.path + "/grinding_curve", e.what());
       }
@@ -102,12 +104,18 @@ int calibrate(const CalibrateOptions& o) {
     return exit_invalid_input;
   }
   nlohmann::json experiments = nlohmann::json::array();
-  for (const auto& r : results)
-    experiments.push_back({{"name", r.name}, {"kp", r.fit.grinding_rate}, {"kp_stderr", r.fit.grinding_rate_stderr},
-                           {"kp_ci95", {r.fit.ci95_low, r.fit.ci95_high}}, {"limit_d50", r.fit.limit_d50},
-                           {"eq12_r_squared", r.fit.r_squared}, {"eq12_residuals", r.fit.residuals},
-                           {"specific_impact_energy", r.ew.mean}, {"specific_impact_energy_stderr", r.ew.stderr_},
-                           {"scene_hash", r.hash}, {"scene_source", r.source}});
+  for (const auto& r : results) {
+    nlohmann::json x = {{"name", r.name}, {"kp", r.fit.grinding_rate}, {"kp_stderr", r.fit.grinding_rate_stderr},
+                        {"kp_ci95", {r.fit.ci95_low, r.fit.ci95_high}}, {"kp_source", r.stated ? "stated" : "eq12_fit"},
+                        {"specific_impact_energy", r.ew.mean}, {"specific_impact_energy_stderr", r.ew.stderr_},
+                        {"scene_hash", r.hash}, {"scene_source", r.source}};
+    if (!r.stated) {
+      x["limit_d50"] = r.fit.limit_d50;
+      x["eq12_r_squared"] = r.fit.r_squared;
+      x["eq12_residuals"] = r.fit.residuals;
+    }
+    experiments.push_back(x);
+  }
   nlohmann::json fidelity = nlohmann::json::array();
   for (const auto& x : in.experiments)
     fidelity.push_back({{"time_step", x.scene.run.time_step}, {"warmup_revolutions", x.scene.run.warmup_revolutions},

@@ -67,7 +67,7 @@ CalibrationInput load_calibration_input(const std::string& file) {
                                 grinding::kp_form_name(in.form) + " form");
   const std::filesystem::path base = std::filesystem::path(file).parent_path();
   for (const auto& e : experiments) {
-    e.expect_object({"name", "scene", "grinding_curve"});
+    e.expect_object({"name", "scene", "grinding_curve", "kp"});
     CalibrationExperiment x;
     x.path = e.path();
     const JsonNode name = e.at("name");
@@ -82,6 +82,23 @@ CalibrationInput load_calibration_input(const std::string& file) {
     } else {
       x.scene = read_scene(scene);
       x.scene_source = "<inline>";
+    }
+    if (*e.one_of({"grinding_curve", "kp"}, true) == "kp") {
+      // A grinding rate measured elsewhere; the unit must be stated (min^-0.5 is common in the literature).
+      const JsonNode k = e.at("kp");
+      k.expect_object({"value", "stderr", "unit"});
+      const double per = k.at("unit").string({"s^-0.5", "min^-0.5"}) == "s^-0.5"
+                             ? 1.0 : grinding::kp_per_root_minute_to_per_root_second(1.0);
+      grinding::KpFit f;
+      f.grinding_rate = per * k.at("value").number("a positive grinding rate", [](double v) { return v > 0; });
+      f.grinding_rate_stderr = per * number_or(k, "stderr", 0.0, "a standard error >= 0", [](double v) { return v >= 0; });
+      f.ci95_low = f.grinding_rate - 1.959963984540054 * f.grinding_rate_stderr;
+      f.ci95_high = f.grinding_rate + 1.959963984540054 * f.grinding_rate_stderr;
+      f.limit_d50 = 0;
+      f.r_squared = 1;
+      x.stated_kp = f;
+      in.experiments.push_back(std::move(x));
+      continue;
     }
     x.curve = read_curve(e.at("grinding_curve"));
     // The limit must lie below every measured size (unless it is fitted).

@@ -2,6 +2,7 @@
 // Calibration files (the paper's scale-up steps 1-3 as input) and calibration.json (the fitted
 // Kp(E_W) relation that sweeps, the optimizer and `predict` read).
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -16,7 +17,8 @@ struct CalibrationExperiment {
   std::string name;
   mill::MillScene scene;
   std::string scene_source;  // the scene file, or "<inline>"
-  grinding::GrindingCurve curve;
+  grinding::GrindingCurve curve;  // empty when the experiment states Kp directly
+  std::optional<grinding::KpFit> stated_kp;  // "kp": {"value", "stderr", "unit"}, converted to s^-0.5
   std::string path;          // JSON path of the experiment, for messages
 };
 

@@ -34,6 +34,19 @@ check "predict prints the time to target" "grep -q 'time to D50' '$work/p'"
 "$millopt" predict --calibration "$work/cal/calibration.json" --summary "$summary" --initial-d50 40e-6 --target-d50 5e-6 > "$work/p2" 2>&1
 rc=$?
 check "target below the grinding limit refused with exit 2 (got $rc)" '[[ $rc -eq 2 ]] && grep -q "grinding limit" "$work/p2"'
+"$millopt" predict --calibration "$work/cal/calibration.json" --summary "$summary" --initial-d50 40e-6 --target-d50 50e-6 > "$work/p4" 2>&1
+rc=$?
+check "target above D_0 refused with exit 2 (got $rc)" '[[ $rc -eq 2 ]] && grep -q "above the initial D50" "$work/p4"'
+# A grinding rate stated in min^-0.5 is converted: 0.3 min^-0.5 = 0.3/sqrt(60) s^-0.5.
+python3 - "$input" "$work/stated.json" <<'PY'
+import json, sys
+c = json.load(open(sys.argv[1]))
+c["experiments"][0].pop("grinding_curve")
+c["experiments"][0]["kp"] = {"value": 0.3, "stderr": 0.01, "unit": "min^-0.5"}
+json.dump(c, open(sys.argv[2], "w"))
+PY
+"$millopt" calibrate "$work/stated.json" --out "$work/cal2" > "$work/log3" 2>&1
+check "stated Kp converted from min^-0.5" "python3 -c \"import json,sys; e=json.load(open('$work/cal2/calibration.json'))['experiments'][0]; sys.exit(abs(e['kp']-0.3/60**0.5)>1e-12 or e['kp_source']!='stated')\""
 sed 's/"specific_impact_energy": [0-9][0-9.e+-]*/"specific_impact_energy": 1e6/' "$summary" > "$work/far.json"
 "$millopt" predict --calibration "$work/cal/calibration.json" --summary "$work/far.json" --initial-d50 40e-6 --target-d50 10e-6 > "$work/p3" 2>&1
 rc=$?
