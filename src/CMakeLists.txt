@@ -9,7 +9,8 @@ target_link_libraries(millopt_dem PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX)
 
 add_library(millopt_mill
   mill/filling.cpp
-  mill/mill_run.cpp)
+  mill/mill_run.cpp
+  mill/stability.cpp)
 target_link_libraries(millopt_mill PUBLIC millopt_dem)
 
 # The only layer that knows JSON and files.

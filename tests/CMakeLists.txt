@@ -38,3 +38,6 @@ set_tests_properties(cli.simulate_outputs PROPERTIES LABELS "cli")
 add_test(NAME cli.calibrate_predict
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/calibrate_predict.sh $<TARGET_FILE:millopt> ${CMAKE_CURRENT_SOURCE_DIR}/inputs/calibration-tiny.json)
 set_tests_properties(cli.calibrate_predict PROPERTIES LABELS "cli")
+millopt_add_test(stability_test LABELS stability
+  SOURCES mill/stability_test.cpp
+  LIBS millopt_mill)

@@ -14,6 +14,7 @@
 #include "io/summary_json.h"
 #include "mill/filling.h"
 #include "mill/mill_run.h"
+#include "mill/stability.h"
 
 namespace millopt::cli {
 
@@ -23,12 +24,13 @@ struct SimulateOptions {
   std::string scene_file;
   std::string out_dir;
   int threads = 0;
+  bool allow_unstable = false;
 };
 
 int simulate(const SimulateOptions& o) {
   mill::MillScene scene;
   try {
-    scene = io::load_scene_file(o.scene_file);
+    scene = io::load_scene_file(o.scene_file, {o.allow_unstable});
   } catch (const io::InputError& e) {
     std::cerr << "millopt simulate: invalid scene: " << e.what() << '\n';
     return exit_invalid_input;
@@ -42,6 +44,14 @@ int simulate(const SimulateOptions& o) {
               o.scene_file.c_str(), scene.pot.diameter, scene.pot.length, scene.balls.count, scene.balls.diameter * 1e3,
               scene.speed_rpm, scene.speed_rpm / nc, nc, scene.pot.fins.present() ? ", fins" : "",
               scene.rocking ? ", rocking" : "");
+  const mill::StabilityReport st = mill::analyse_stability(scene);
+  std::printf("time step %.3g s%s: stability limit %.3g s (dense bed; one contact %.3g s), contact %.3g s = %.1f steps, "
+              "Rayleigh time %.3g s, largest expected impact %.2f m/s\n",
+              scene.run.time_step, scene.run.time_step_auto ? " (auto)" : "", st.stability_limit, st.single_contact_limit,
+              st.contact_duration, st.steps_per_contact, st.rayleigh_time, st.max_impact_speed);
+  if (st.beyond_limit()) std::printf("warning: the time step exceeds the stability limit (--allow-unstable)\n");
+  for (const auto& w : st.warnings) std::printf("warning: %s\n", w.c_str());
+  std::fflush(stdout);
   std::unique_ptr<io::SnapshotWriter> snapshots;
   mill::MillResult result;
   try {
@@ -84,6 +94,7 @@ void add_simulate_command(CLI::App& app) {
   cmd->add_option("--out", o->out_dir, "Output directory (default results/runs/<scene name>)");
   cmd->add_option("--threads", o->threads, "Threads (overrides run.threads; results depend on it bit-wise)")
       ->check(CLI::Range(1, 256));
+  cmd->add_flag("--allow-unstable", o->allow_unstable, "Run a time step beyond the scene's stability limit");
   cmd->callback([o] { throw CLI::RuntimeError(simulate(*o)); });
 }
 

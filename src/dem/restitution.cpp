@@ -10,16 +10,28 @@ double linear_restitution(double zeta) {
   if (zeta < 1.0) {
     const double wd = std::sqrt(1.0 - zeta * zeta);
     // F = delta + 2 zeta delta' = 0  <=>  tan(wd t) = -2 zeta wd / (1 - 2 zeta^2)
-    const double t = (M_PI - std::atan2(2.0 * zeta * wd, 1.0 - 2.0 * zeta * zeta)) / wd;
+    const double t = linear_contact_duration(zeta);
     const double rate = std::exp(-zeta * t) * (std::cos(wd * t) - zeta / wd * std::sin(wd * t));
     return -rate;
   }
   if (zeta == 1.0) return std::exp(-2.0);  // delta = t e^-t, force zero at t = 2
   const double s = std::sqrt(zeta * zeta - 1.0);
   const double r1 = -zeta + s, r2 = -zeta - s;
-  const double t = std::log((1.0 + 2.0 * zeta * r2) / (1.0 + 2.0 * zeta * r1)) / (r1 - r2);
+  const double t = linear_contact_duration(zeta);
   const double rate = (r1 * std::exp(r1 * t) - r2 * std::exp(r2 * t)) / (r1 - r2);
   return -rate;
+}
+
+double linear_contact_duration(double zeta) {
+  if (zeta <= 0.0) return M_PI;
+  if (zeta < 1.0) {
+    const double wd = std::sqrt(1.0 - zeta * zeta);
+    return (M_PI - std::atan2(2.0 * zeta * wd, 1.0 - 2.0 * zeta * zeta)) / wd;
+  }
+  if (zeta == 1.0) return 2.0;
+  const double s = std::sqrt(zeta * zeta - 1.0);
+  const double r1 = -zeta + s, r2 = -zeta - s;
+  return std::log((1.0 + 2.0 * zeta * r2) / (1.0 + 2.0 * zeta * r1)) / (r1 - r2);
 }
 
 // Units with m* = K = 1, unit impact speed: x'' = -x^1.5 - 2 zeta sqrt(1.5) x^0.25 x'.

@@ -6,6 +6,7 @@
 
 #include "dem/contact_params.h"
 #include "mill/filling.h"
+#include "mill/stability.h"
 
 namespace millopt::io {
 
@@ -129,7 +130,13 @@ void read_run(const JsonNode& r, MillScene& s) {
   r.expect_object({"time_step", "settle_time", "warmup_revolutions", "sample_revolutions", "seed", "threads",
                    "impact_speed", "neighbour_skin"});
   auto& run = s.run;
-  run.time_step = number_or(r, "time_step", run.time_step, "a time step in s, > 0 and <= 1e-3", [](double v) { return v > 0 && v <= 1e-3; });
+  if (const auto dt = r.find("time_step"); dt && dt->is_string()) {
+    dt->string({"auto"});
+    run.time_step_auto = true;
+  } else {
+    run.time_step = number_or(r, "time_step", run.time_step, "a time step in s, > 0 and <= 1e-3, or \"auto\"",
+                              [](double v) { return v > 0 && v <= 1e-3; });
+  }
   run.settle_time = number_or(r, "settle_time", run.settle_time, "a settling time in s, >= 0 and <= 100", [](double v) { return v >= 0 && v <= 100; });
   run.warmup_revolutions = number_or(r, "warmup_revolutions", run.warmup_revolutions, "a number of revolutions, >= 0 and <= 1000",
                                      [](double v) { return v >= 0 && v <= 1000; });
@@ -148,7 +155,26 @@ void read_run(const JsonNode& r, MillScene& s) {
 
 }  // namespace
 
-MillScene read_scene(const JsonNode& n) {
+// "auto" takes the step analyse_stability suggests; an explicit step must respect the limit.
+void apply_time_step_policy(const JsonNode& n, MillScene& s, const SceneOptions& options) {
+  const mill::StabilityReport st = mill::analyse_stability(s);
+  if (s.run.time_step_auto) {
+    s.run.time_step = st.auto_time_step;
+    return;
+  }
+  if (st.beyond_limit() && !options.allow_unstable) {
+    const auto where = n.find("run") ? n.at("run").find("time_step") : std::nullopt;
+    const std::string msg = "a time step at most the stability limit of this scene, " + std::to_string(st.stability_limit) +
+                            " s (dense bed, " + std::to_string(st.steps_per_contact).substr(0, 4) +
+                            " steps per contact at this step); suggested: \"auto\" = " + std::to_string(st.auto_time_step) +
+                            " s; or pass --allow-unstable";
+    if (where) where->fail(msg);
+    throw InputError(n.file(), n.path() + "/run/time_step", "default time step " + std::to_string(s.run.time_step) +
+                                                                " s is too large: expected " + msg);
+  }
+}
+
+MillScene read_scene(const JsonNode& n, const SceneOptions& options) {
   n.expect_object({"mill", "balls", "wall", "powder", "contact", "run", "output"});
   MillScene s;
   read_mill(n.at("mill"), s);
@@ -166,6 +192,7 @@ MillScene read_scene(const JsonNode& n) {
   s.powder_mass = powder.at("mass").number("a powder mass W in kg, > 0", positive);
   if (const auto c = n.find("contact")) read_contact(*c, s);
   if (const auto r = n.find("run")) read_run(*r, s);
+  apply_time_step_policy(n, s, options);
   if (const auto o = n.find("output")) {
     o->expect_object({"snapshot_times"});
     if (const auto t = o->find("snapshot_times")) {
@@ -182,7 +209,9 @@ MillScene read_scene(const JsonNode& n) {
   return s;
 }
 
-MillScene load_scene_file(const std::string& file) { return read_scene(JsonNode::load_file(file)); }
+MillScene load_scene_file(const std::string& file, const SceneOptions& options) {
+  return read_scene(JsonNode::load_file(file), options);
+}
 
 nlohmann::json scene_to_json(const MillScene& s) {
   using nlohmann::json;

@@ -8,10 +8,17 @@
 
 namespace millopt::io {
 
+struct SceneOptions {
+  // Accept an explicit time step beyond the stability limit (the CLI's --allow-unstable).
+  bool allow_unstable = false;
+};
+
 // Reads a scene from a JSON object (the whole file, or a scene inside a study or calibration).
 // Every key is checked; unknown keys, wrong types and out-of-range values are InputErrors.
-mill::MillScene read_scene(const JsonNode& node);
-mill::MillScene load_scene_file(const std::string& file);
+// run.time_step "auto" is resolved here; an explicit step beyond the scene's stability limit is
+// an InputError naming the limit and the suggested step, unless options.allow_unstable.
+mill::MillScene read_scene(const JsonNode& node, const SceneOptions& options = {});
+mill::MillScene load_scene_file(const std::string& file, const SceneOptions& options = {});
 
 // The fully resolved scene (defaults filled in, fill turned into a count, speed in rpm), in the
 // same keys, so that it can be read back as a scene.

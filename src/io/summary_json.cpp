@@ -13,6 +13,27 @@ json provenance_json(int threads, std::uint32_t seed) {
           {"build_type", build_info::build_type}, {"threads", threads}, {"seed", seed}};
 }
 
+json stability_json(const mill::MillScene& scene, const mill::StabilityReport& r) {
+  const auto contact = [](const mill::ContactTimescale& t) {
+    return json{{"stiffness", t.stiffness}, {"frequency", t.frequency}, {"stability_limit", t.stability_limit},
+                {"contact_duration", t.contact_duration}, {"peak_overlap_ratio", t.peak_overlap_ratio}};
+  };
+  return {{"time_step", r.time_step},
+          {"time_step_auto", scene.run.time_step_auto},
+          {"auto_time_step", r.auto_time_step},
+          {"stability_limit", r.stability_limit},
+          {"single_contact_stability_limit", r.single_contact_limit},
+          {"dense_bed_factor", mill::dense_bed_stability_factor},
+          {"contact_duration", r.contact_duration},
+          {"steps_per_contact", r.steps_per_contact},
+          {"rayleigh_time", r.rayleigh_time},
+          {"max_impact_speed", r.max_impact_speed},
+          {"ball_ball", contact(r.ball_ball)},
+          {"ball_wall", contact(r.ball_wall)},
+          {"warnings", r.warnings},
+          {"units", {{"time", "s"}, {"stiffness", "N/m"}, {"frequency", "rad/s"}, {"speed", "m/s"}}}};
+}
+
 namespace {
 json per_kind(auto value) {
   json j = json::object();
@@ -78,6 +99,7 @@ json summary_json(const mill::MillScene& scene, const mill::MillResult& r) {
       {"tensile_clamps", r.tensile_clamps},
       {"warnings", r.warnings},
       {"derived", scene_derived_json(scene)},
+      {"stability", stability_json(scene, mill::analyse_stability(scene))},
       {"scene", scene_to_json(scene)},
       {"provenance", provenance_json(scene.run.threads, scene.run.seed)}};
 }
@@ -85,6 +107,7 @@ json summary_json(const mill::MillScene& scene, const mill::MillResult& r) {
 json failure_json(const mill::MillScene& scene, const dem::FailureReport& f) {
   return {{"failure", {{"step", f.step}, {"time", f.time}, {"ball", f.ball}, {"quantity", f.quantity},
                        {"cause", f.cause}, {"suggestion", f.suggestion}}},
+          {"stability", stability_json(scene, mill::analyse_stability(scene))},
           {"scene", scene_to_json(scene)},
           {"provenance", provenance_json(scene.run.threads, scene.run.seed)}};
 }

@@ -6,10 +6,12 @@
 #include "dem/numerical_failure.h"
 #include "mill/mill_run.h"
 #include "mill/mill_scene.h"
+#include "mill/stability.h"
 
 namespace millopt::io {
 
 nlohmann::json provenance_json(int threads, std::uint32_t seed);
+nlohmann::json stability_json(const mill::MillScene& scene, const mill::StabilityReport& report);
 nlohmann::json summary_json(const mill::MillScene& scene, const mill::MillResult& result);
 nlohmann::json failure_json(const mill::MillScene& scene, const dem::FailureReport& failure);
 

@@ -14,11 +14,12 @@ cat > "$work/tiny.json" <<'JSON'
  "balls": {"diameter": 0.008, "count": 30, "youngs_modulus": 5e7},
  "wall": {"youngs_modulus": 5e7},
  "powder": {"mass": 0.05},
- "run": {"time_step": 1e-5, "settle_time": 0.05, "warmup_revolutions": 0.2, "sample_revolutions": 2},
+ "run": {"time_step": 8e-6, "settle_time": 0.05, "warmup_revolutions": 0.2, "sample_revolutions": 2},
  "output": {"snapshot_times": [0.1, 0.3]}}
 JSON
 "$millopt" simulate "$work/tiny.json" --out "$work/out" > "$work/log" 2>&1
 rc=$?
+check "stability figures in summary.json" "grep -q '\"steps_per_contact\"' '$work/out/summary.json'"
 check "tiny scene exits 0 (got $rc: $(tail -2 "$work/log"))" '[[ $rc -eq 0 ]]'
 for key in specific_impact_energy specific_impact_energy_stderr collisions collision_rate power power_stderr balls \
            time_step steps sampled_time wall_time particle_steps_per_second scene provenance collision_energy_spectrum; do
@@ -32,9 +33,14 @@ check "PVD indexes both" '[[ $(grep -c "<DataSet" "$work/out/snapshots/snapshots
 check "no temporary files left" '[[ -z $(find "$work/out" -name "*.tmp.*") ]]'
 
 # Far too stiff for the step: the run must stop with exit 3 and a diagnosis, never a NaN.
-sed -e 's/"youngs_modulus": 5e7}/"youngs_modulus": 1e13}/' -e 's/"time_step": 1e-5/"time_step": 1e-3/' \
+sed -e 's/"youngs_modulus": 5e7}/"youngs_modulus": 1e13}/' -e 's/"time_step": 8e-6/"time_step": 1e-3/' \
     -e 's/, "output": {"snapshot_times": \[0.1, 0.3\]}//' "$work/tiny.json" > "$work/stiff.json"
-"$millopt" simulate "$work/stiff.json" --out "$work/stiff" > "$work/log2" 2>&1
+"$millopt" simulate "$work/stiff.json" --out "$work/refused" > "$work/log2" 2>&1
+rc=$?
+check "step beyond the stability limit refused with exit 2 (got $rc)" '[[ $rc -eq 2 ]]'
+check "refusal names the limit and the suggested step" "grep -q 'stability limit' '$work/log2' && grep -q 'suggested: \"auto\"' '$work/log2'"
+check "nothing written on refusal" '[[ ! -e $work/refused ]]'
+"$millopt" simulate "$work/stiff.json" --out "$work/stiff" --allow-unstable > "$work/log2" 2>&1
 rc=$?
 check "unstable scene exits 3 (got $rc)" '[[ $rc -eq 3 ]]'
 check "failure diagnosis in summary.json" "grep -q '\"failure\"' '$work/stiff/summary.json'"

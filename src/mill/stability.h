@@ -1,0 +1,52 @@
+#pragma once
+// Time scales of a scene's contacts, computed before the run: how large a step the explicit
+// integration can take, how many steps resolve a contact, and the step "auto" picks.
+//
+//   stability limit  velocity Verlet on one damped contact: dt < 2 (sqrt(1 + zeta^2) - zeta) / w,
+//                    w = sqrt(k / m*), k the linear K or the Hertz tangent stiffness at the
+//                    largest expected overlap. A dense bed is less stable than one contact (several
+//                    springs and dashpots act on a ball): measured on a settled bed of 500 Table 1
+//                    balls with critical damping, stable at 0.76 and unstable at 0.85 of the
+//                    single-contact limit; the bed limit used here is 0.7 of it.
+//   contact time     at the largest expected impact speed, the shell speed plus free fall across
+//                    the pot: linear law until the force returns to zero, Hertz law undamped.
+//   Rayleigh time    pi r sqrt(rho / G) / (0.1631 nu + 0.8766), the shear-wave time of a ball.
+//   "auto"           min(0.5 x bed limit, contact time / 8, 0.2 x Rayleigh time).
+#include <string>
+#include <vector>
+
+#include "mill/mill_scene.h"
+
+namespace millopt::mill {
+
+inline constexpr double dense_bed_stability_factor = 0.7;
+inline constexpr double auto_stability_fraction = 0.5;
+inline constexpr double auto_steps_per_contact = 8.0;
+inline constexpr double auto_rayleigh_fraction = 0.2;
+inline constexpr double warn_steps_per_contact = 8.0;
+
+struct ContactTimescale {
+  double stiffness = 0;           // k [N/m]
+  double frequency = 0;           // w = sqrt(k/m*) [rad/s]
+  double stability_limit = 0;     // single contact [s]
+  double contact_duration = 0;    // [s]
+  double peak_overlap_ratio = 0;  // at the largest expected impact speed, overlap / radius
+};
+
+struct StabilityReport {
+  double max_impact_speed = 0;   // [m/s]
+  ContactTimescale ball_ball, ball_wall;
+  double single_contact_limit = 0;  // the smaller of the two [s]
+  double stability_limit = 0;       // dense-bed limit [s]
+  double contact_duration = 0;      // the shorter of the two [s]
+  double rayleigh_time = 0;         // [s]
+  double auto_time_step = 0;        // [s]
+  double time_step = 0;             // the scene's [s]
+  double steps_per_contact = 0;
+  bool beyond_limit() const { return time_step > stability_limit; }
+  std::vector<std::string> warnings;
+};
+
+StabilityReport analyse_stability(const MillScene& scene);
+
+}  // namespace millopt::mill

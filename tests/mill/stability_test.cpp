@@ -1,0 +1,93 @@
+// Time scales of a scene against closed forms, and the stability limit against the DEM itself.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "dem/scenes.h"
+#include "mill/stability.h"
+#include "scenes.h"
+
+namespace millopt::mill {
+namespace {
+
+MillScene paper_60L() {
+  MillScene s;
+  s.pot = {0.344, 0.690, {3, 0.020, 0.010}};
+  s.speed_rpm = 0.8 * critical_speed_rpm(0.344);
+  s.balls.diameter = 0.015;
+  s.balls.count = 7870;
+  s.powder_mass = 10.2;
+  s.run.time_step = 1e-5;
+  return s;
+}
+
+TEST(Stability, PaperTable1FiguresMatchClosedForms) {
+  const StabilityReport r = analyse_stability(paper_60L());
+  // Linear ball-ball contact of 15 mm balls: K = 1.5087e7 N/m, m* = 3.0495e-3 kg.
+  const double m_eff = M_PI / 6 * std::pow(0.015, 3) * 3452 / 2;
+  const double w = std::sqrt(1.5087e7 / m_eff);
+  EXPECT_NEAR(r.ball_ball.frequency, w, 1e-3 * w);
+  // Critical damping: force zero at w t = 2; stability 2 (sqrt 2 - 1) / w.
+  EXPECT_NEAR(r.ball_ball.contact_duration, 2 / w, 1e-3 / w);
+  EXPECT_NEAR(r.ball_ball.stability_limit, 2 * (std::sqrt(2.0) - 1) / w, 1e-3 / w);
+  EXPECT_NEAR(r.single_contact_limit, 11.8e-6, 0.1e-6);
+  // The paper's 10 us step: 2.8 steps per contact and beyond the dense-bed limit.
+  EXPECT_NEAR(r.steps_per_contact, 2.84, 0.02);
+  EXPECT_TRUE(r.beyond_limit());
+  EXPECT_FALSE(r.warnings.empty());
+  // Rayleigh time pi r sqrt(rho/G)/(0.1631 nu + 0.8766), G = E / (2 (1 + nu)).
+  EXPECT_NEAR(r.rayleigh_time, M_PI * 0.0075 * std::sqrt(3452 / (3.5e8 / 2.46)) / (0.1631 * 0.23 + 0.8766), 1e-9);
+  // Shell speed plus free fall across the pot.
+  EXPECT_NEAR(r.max_impact_speed, rpm_to_rad_per_s(0.8 * 72.11) * 0.172 + std::sqrt(2 * standard_gravity * 0.344), 0.01);
+  EXPECT_NEAR(r.auto_time_step, std::min(0.5 * 0.7 * r.single_contact_limit, r.contact_duration / 8), 1e-12);
+}
+
+TEST(Stability, SteelBallsNeedMuchSmallerSteps) {
+  MillScene s = paper_60L();
+  s.balls.material = {2.1e11, 0.3};
+  s.wall.material = {2.1e11, 0.3};
+  s.balls.density = 7850;
+  const StabilityReport r = analyse_stability(s);
+  EXPECT_TRUE(r.beyond_limit()) << "dt = 10 us must be refused for steel";
+  EXPECT_LT(r.auto_time_step, 1e-6);
+  EXPECT_GT(r.auto_time_step, 1e-8);
+  s.law = dem::ContactLaw::hertz_mindlin;
+  const StabilityReport h = analyse_stability(s);
+  // Hertz: the peak overlap at the largest impact speed, (5 m* v^2 / (4 K))^(2/5).
+  const double m_eff = M_PI / 6 * std::pow(0.015, 3) * 7850 / 2;
+  const double K = h.ball_ball.stiffness / 1.5 / std::sqrt(h.ball_ball.peak_overlap_ratio * 0.0075);
+  EXPECT_NEAR(h.ball_ball.peak_overlap_ratio * 0.0075, std::pow(5 * m_eff * std::pow(h.max_impact_speed, 2) / (4 * K), 0.4), 1e-12);
+  EXPECT_NEAR(h.ball_ball.contact_duration, 2.9432 * h.ball_ball.peak_overlap_ratio * 0.0075 / h.max_impact_speed, 1e-12);
+}
+
+// The dense-bed factor is a measurement: check it where it was measured, a settled bed of 500
+// Table 1 balls with critical damping, stable at the bed limit and unstable at the single-contact one.
+dem::Particles settle_bed(double dt, bool& failed) {
+  const double box = 0.13;
+  dem::Particles p = dem::testing::random_bed(500, box, 21);
+  const auto c = dem::make_contact_params(dem::testing::table1_material(), dem::testing::table1_material(), 0.8, 1.0);
+  dem::PlaneWalls walls(dem::testing::box_walls(box), c, p.size());
+  dem::NullImpactSink sink;
+  dem::EngineSettings s;
+  s.time_step = dt;
+  dem::Engine<dem::LinearVoigt, dem::PlaneWalls, dem::NullImpactSink> engine(s, c, p, walls, sink);
+  failed = false;
+  try {
+    engine.run(static_cast<long>(0.3 / dt));
+  } catch (const dem::NumericalFailure&) {
+    failed = true;
+  }
+  return p;
+}
+
+TEST(Stability, DenseBedLimitHoldsInTheDem) {
+  const StabilityReport r = analyse_stability(paper_60L());
+  bool failed = false;
+  settle_bed(r.stability_limit, failed);
+  EXPECT_FALSE(failed) << "stable at the dense-bed limit";
+  settle_bed(r.single_contact_limit, failed);
+  EXPECT_TRUE(failed) << "a dense bed is unstable at the single-contact limit";
+}
+
+}  // namespace
+}  // namespace millopt::mill
