@@ -41,3 +41,6 @@ set_tests_properties(cli.calibrate_predict PROPERTIES LABELS "cli")
 millopt_add_test(stability_test LABELS stability
   SOURCES mill/stability_test.cpp
   LIBS millopt_mill)
+millopt_add_test(optimizer_test LABELS optimizer
+  SOURCES optimizer/nlopt_driver_test.cpp
+  LIBS millopt_optimizer)
