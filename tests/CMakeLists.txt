@@ -42,5 +42,5 @@ millopt_add_test(stability_test LABELS stability
   SOURCES mill/stability_test.cpp
   LIBS millopt_mill)
 millopt_add_test(optimizer_test LABELS optimizer
-  SOURCES optimizer/nlopt_driver_test.cpp optimizer/design_space_test.cpp
+  SOURCES optimizer/nlopt_driver_test.cpp optimizer/design_space_test.cpp optimizer/study_test.cpp
   LIBS millopt_optimizer)

@@ -71,3 +71,4 @@ TEST(DesignSpace, SceneOfADesign) {
 
 }  // namespace
 }  // namespace millopt::optimizer
+
