@@ -21,8 +21,9 @@ add_library(millopt_io
   io/atomic_file.cpp
   io/snapshot_writer.cpp
   io/calibration_json.cpp
-  io/plot.cpp)
-target_link_libraries(millopt_io PUBLIC millopt_mill millopt_grinding nlohmann_json::nlohmann_json)
+  io/plot.cpp
+  io/study_json.cpp)
+target_link_libraries(millopt_io PUBLIC millopt_mill millopt_grinding millopt_optimizer nlohmann_json::nlohmann_json)
 
 add_executable(millopt
   cli/main.cpp

@@ -13,8 +13,8 @@ namespace millopt::io {
 using mill::MillScene;
 
 namespace {
-
 bool positive(double v) { return v > 0.0; }
+}  // namespace
 
 dem::ElasticMaterial read_material(const JsonNode& n, const dem::ElasticMaterial& fallback) {
   dem::ElasticMaterial m;
@@ -29,6 +29,8 @@ double read_friction(const JsonNode& n, double fallback) {
   return number_or(n, "friction", fallback, "a friction coefficient >= 0 and <= 10",
                    [](double v) { return v >= 0.0 && v <= 10.0; });
 }
+
+namespace {
 
 void read_mill(const JsonNode& m, MillScene& s) {
   m.expect_object({"diameter", "length", "fins", "speed", "rocking"});
@@ -104,6 +106,8 @@ void read_balls(const JsonNode& b, MillScene& s) {
   s.balls.friction = read_friction(b, s.balls.friction);
 }
 
+}  // namespace
+
 void read_contact(const JsonNode& c, MillScene& s) {
   c.expect_object({"model", "damping"});
   s.law = c.at("model").string({"voigt", "hertz-mindlin"}) == "voigt" ? dem::ContactLaw::linear_voigt
@@ -153,10 +157,8 @@ void read_run(const JsonNode& r, MillScene& s) {
                                  [radius](double v) { return v >= 0 && v <= radius; });
 }
 
-}  // namespace
-
 // "auto" takes the step analyse_stability suggests; an explicit step must respect the limit.
-void apply_time_step_policy(const JsonNode& n, MillScene& s, const SceneOptions& options) {
+void apply_time_step_policy(const JsonNode& n, mill::MillScene& s, const SceneOptions& options) {
   const mill::StabilityReport st = mill::analyse_stability(s);
   if (s.run.time_step_auto) {
     s.run.time_step = st.auto_time_step;

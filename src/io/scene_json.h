@@ -20,6 +20,13 @@ struct SceneOptions {
 mill::MillScene read_scene(const JsonNode& node, const SceneOptions& options = {});
 mill::MillScene load_scene_file(const std::string& file, const SceneOptions& options = {});
 
+// Parts of a scene shared with study files, which describe a family of scenes.
+dem::ElasticMaterial read_material(const JsonNode& n, const dem::ElasticMaterial& fallback);
+double read_friction(const JsonNode& n, double fallback);
+void read_contact(const JsonNode& c, mill::MillScene& s);
+void read_run(const JsonNode& r, mill::MillScene& s);  // needs s.balls.diameter for the skin bound
+void apply_time_step_policy(const JsonNode& scene_node, mill::MillScene& s, const SceneOptions& options);
+
 // The fully resolved scene (defaults filled in, fill turned into a count, speed in rpm), in the
 // same keys, so that it can be read back as a scene.
 nlohmann::json scene_to_json(const mill::MillScene& scene);

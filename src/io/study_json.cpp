@@ -1,0 +1,201 @@
+#include "io/study_json.h"
+
+#include <cmath>
+#include <filesystem>
+#include <numbers>
+
+#include "io/calibration_json.h"
+#include "io/scene_json.h"
+#include "mill/stability.h"
+
+namespace millopt::io {
+
+using optimizer::Variable;
+
+namespace {
+
+// A variable is a number (fixed), {"min", "max"}, or for ball_diameter also {"values": [...]}.
+Variable read_variable(const JsonNode& n, const std::string& unit_words, const std::function<bool(double)>& valid,
+                       bool allow_values) {
+  Variable v;
+  if (n.is_number()) {
+    v.fixed = n.number(unit_words, valid);
+    return v;
+  }
+  if (allow_values) n.expect_object({"min", "max", "values"});
+  else n.expect_object({"min", "max"});
+  if (allow_values && *n.one_of({"values", "min"}, true) == "values") {
+    if (n.has("max")) n.at("max").fail("no \"max\" beside \"values\"");
+    const auto e = n.at("values").elements();
+    if (e.empty()) n.at("values").fail("at least one value");
+    double previous = -INFINITY;
+    for (const auto& x : e) {
+      v.values.push_back(x.number(unit_words + ", listed in increasing order", [&](double d) { return valid(d) && d > previous; }));
+      previous = v.values.back();
+    }
+    return v;
+  }
+  v.min = n.at("min").number(unit_words, valid);
+  v.max = n.at("max").number(unit_words + ", larger than min (" + std::to_string(v.min) + ")",
+                             [&](double d) { return valid(d) && d > v.min; });
+  return v;
+}
+
+double largest(const Variable& v) {
+  if (v.fixed) return *v.fixed;
+  if (!v.values.empty()) return v.values.back();
+  return v.max;
+}
+
+}  // namespace
+
+optimizer::Study read_study(const JsonNode& n) {
+  n.expect_object({"name", "mill", "balls", "wall", "contact", "powder", "calibration", "variables", "objective",
+                   "constraints", "optimizer", "run"});
+  optimizer::Study st;
+  mill::MillScene& base = st.space.base;
+  const JsonNode name = n.at("name");
+  if (!name.is_string() || name.raw().get<std::string>().empty()) name.fail("a non-empty study name");
+  st.name = name.raw().get<std::string>();
+
+  // The pot: volume and L/D, or diameter and length.
+  const JsonNode m = n.at("mill");
+  m.expect_object({"volume", "length_to_diameter", "diameter", "length", "fins", "rocking"});
+  if (*m.one_of({"volume", "diameter"}, true) == "volume") {
+    if (m.has("length")) m.at("length").fail("no \"length\" beside \"volume\" (give \"length_to_diameter\")");
+    st.space.volume = m.at("volume").number("a pot volume in m^3, > 0 and <= 1000", [](double v) { return v > 0 && v <= 1e3; });
+    st.space.length_to_diameter = number_or(m, "length_to_diameter", 2.0, "a length-to-diameter ratio from 0.1 to 20",
+                                            [](double v) { return v >= 0.1 && v <= 20; });
+  } else {
+    if (m.has("length_to_diameter")) m.at("length_to_diameter").fail("no \"length_to_diameter\" beside \"diameter\"");
+    const double D = m.at("diameter").number("an inner diameter in m, > 0 and <= 20", [](double v) { return v > 0 && v <= 20; });
+    const double L = m.at("length").number("an inner length in m, > 0 and <= 50", [](double v) { return v > 0 && v <= 50; });
+    st.space.volume = std::numbers::pi / 4 * D * D * L;
+    st.space.length_to_diameter = L / D;
+  }
+  const double D = st.space.pot_diameter();
+  if (const auto f = m.find("fins")) {
+    f->expect_object({"count", "width"});
+    base.pot.fins.count = static_cast<int>(f->at("count").integer("a fin count from 0 to 64", [](long v) { return v >= 0 && v <= 64; }));
+    const double slot = base.pot.fins.count > 0 ? std::numbers::pi * D / base.pot.fins.count : 0;
+    base.pot.fins.width = base.pot.fins.count > 0
+                              ? f->at("width").number("a fin width in m, > 0 and narrower than the spacing between fins",
+                                                      [slot](double v) { return v > 0 && v < slot; })
+                              : 0.0;
+  }
+  if (const auto r = m.find("rocking")) {
+    r->expect_object({"swings_per_minute", "amplitude_deg"});
+    mill::Rocking rock;
+    rock.frequency = r->at("swings_per_minute").number("a swing frequency in swings per minute, > 0 and <= 600",
+                                                       [](double v) { return v > 0 && v <= 600; }) / 60.0;
+    rock.amplitude = r->at("amplitude_deg").number("a swing amplitude in degrees, >= 0 and < 90",
+                                                   [](double v) { return v >= 0 && v < 90; }) * std::numbers::pi / 180.0;
+    base.rocking = rock;
+  }
+
+  // Materials, contact law and run settings, as in a scene.
+  if (const auto b = n.find("balls")) {
+    b->expect_object({"density", "youngs_modulus", "poisson_ratio", "friction", "bed_porosity"});
+    base.balls.density = number_or(*b, "density", base.balls.density, "a density in kg/m^3, > 0 and <= 30000",
+                                   [](double v) { return v > 0 && v <= 3e4; });
+    base.balls.material = read_material(*b, base.balls.material);
+    base.balls.friction = read_friction(*b, base.balls.friction);
+    base.balls.bed_porosity = number_or(*b, "bed_porosity", base.balls.bed_porosity, "a bed porosity from 0.2 to 0.7",
+                                        [](double v) { return v >= 0.2 && v <= 0.7; });
+  }
+  base.wall.material = base.balls.material;
+  base.wall.friction = base.balls.friction;
+  if (const auto w = n.find("wall")) {
+    w->expect_object({"youngs_modulus", "poisson_ratio", "friction"});
+    base.wall.material = read_material(*w, base.balls.material);
+    base.wall.friction = read_friction(*w, base.balls.friction);
+  }
+  if (const auto c = n.find("contact")) read_contact(*c, base);
+
+  // Variables.
+  const JsonNode v = n.at("variables");
+  v.expect_object({"ball_diameter", "fin_height", "fill", "speed_fraction"});
+  st.space.ball_diameter = read_variable(v.at("ball_diameter"), "a ball diameter in m, > 0 and below D/4",
+                                         [D](double x) { return x > 0 && x < D / 4; }, true);
+  st.space.fin_height = read_variable(v.at("fin_height"), "a fin height in m, >= 0 and below D/4",
+                                      [D](double x) { return x >= 0 && x < D / 4; }, false);
+  st.space.fill = read_variable(v.at("fill"), "a ball filling J, > 0 and <= 0.6", [](double x) { return x > 0 && x <= 0.6; }, false);
+  st.space.speed_fraction = read_variable(v.at("speed_fraction"), "a fraction of the critical speed, > 0 and <= 3",
+                                          [](double x) { return x > 0 && x <= 3; }, false);
+  if (base.pot.fins.count > 0) {
+    const double gap = std::numbers::pi * (D - 2 * largest(st.space.fin_height)) / base.pot.fins.count - base.pot.fins.width;
+    if (largest(st.space.ball_diameter) >= gap)
+      v.at("ball_diameter").fail("ball diameters smaller than the gap between fins at the largest fin height (" +
+                                 std::to_string(gap) + " m)");
+  }
+  base.balls.diameter = largest(st.space.ball_diameter);  // for the run settings' skin bound
+  if (const auto r = n.find("run")) read_run(*r, base);
+
+  // Powder and grinding target.
+  const JsonNode p = n.at("powder");
+  p.expect_object({"mass", "mass_per_volume", "initial_d50", "target_d50", "limit_ratio"});
+  if (*p.one_of({"mass", "mass_per_volume"}, true) == "mass") {
+    base.powder_mass = p.at("mass").number("a powder mass in kg, > 0", [](double x) { return x > 0; });
+  } else {
+    st.space.powder_mass_per_volume = p.at("mass_per_volume").number("a powder mass per pot volume in kg/m^3, > 0",
+                                                                     [](double x) { return x > 0; });
+  }
+  st.grinding.initial_d50 = p.at("initial_d50").number("an initial median size D_0 in m, > 0 and < 0.1",
+                                                       [](double x) { return x > 0 && x < 0.1; });
+
+  // Calibration, relative to the study file.
+  const JsonNode cal = n.at("calibration");
+  if (!cal.is_string()) cal.fail("the path of a calibration.json written by millopt calibrate");
+  const std::string cal_path =
+      (std::filesystem::path(n.file()).parent_path() / cal.raw().get<std::string>()).string();
+  if (!std::filesystem::exists(cal_path)) cal.fail("a calibration file that exists (looked for " + cal_path + ")");
+  const Calibration c = load_calibration(cal_path);
+  st.relation = c.relation;
+  st.calibration_illustrative = c.illustrative;
+  st.calibration_file = cal_path;
+  st.grinding.limit_ratio = number_or(p, "limit_ratio", c.limit_ratio, "a grinding limit ratio D_l/D_0 in [0, 1)",
+                                      [](double x) { return x >= 0 && x < 1; });
+  const double limit = st.grinding.limit_ratio * st.grinding.initial_d50;
+  st.grinding.target_d50 = p.at("target_d50").number(
+      "a target D50 in m between the grinding limit D_l = " + std::to_string(limit) + " m and D_0 = " +
+          std::to_string(st.grinding.initial_d50) + " m (Eq. 12 reaches D_l only as t -> infinity)",
+      [&](double x) { return x > limit && x < st.grinding.initial_d50; });
+
+  // Objective, constraints, optimiser.
+  if (const auto o = n.find("objective")) {
+    const std::string k = o->string({"grinding_time", "specific_energy", "throughput"});
+    st.objective = k == "grinding_time" ? optimizer::ObjectiveKind::grinding_time
+                   : k == "specific_energy" ? optimizer::ObjectiveKind::specific_energy
+                                            : optimizer::ObjectiveKind::throughput;
+  }
+  if (const auto c2 = n.find("constraints")) {
+    c2->expect_object({"max_power", "max_ball_mass"});
+    st.max_power = number_or(*c2, "max_power", 0.0, "a power limit in W, > 0", [](double x) { return x > 0; });
+    st.max_ball_mass = number_or(*c2, "max_ball_mass", 0.0, "a ball-mass limit in kg, > 0", [](double x) { return x > 0; });
+  }
+  if (const auto o = n.find("optimizer")) {
+    o->expect_object({"algorithm", "local_algorithm", "max_evaluations", "seed", "x_tolerance_relative"});
+    const auto algorithm = [](const JsonNode& a) {
+      if (!a.is_string() || !optimizer::algorithm_known(a.raw().get<std::string>()))
+        a.fail("an NLopt algorithm name such as \"LN_BOBYQA\", \"LN_COBYLA\", \"LN_NELDERMEAD\", \"LN_SBPLX\", "
+               "\"GN_DIRECT_L\", \"GN_CRS2_LM\" or \"G_MLSL_LDS\"");
+      return a.raw().get<std::string>();
+    };
+    if (const auto a = o->find("algorithm")) st.optimizer.algorithm = algorithm(*a);
+    if (const auto a = o->find("local_algorithm")) st.optimizer.local_algorithm = algorithm(*a);
+    st.optimizer.max_evaluations = static_cast<int>(integer_or(*o, "max_evaluations", st.optimizer.max_evaluations,
+                                                               "an evaluation budget from 1 to 100000",
+                                                               [](long x) { return x >= 1 && x <= 100000; }));
+    st.optimizer.seed = static_cast<std::uint32_t>(integer_or(*o, "seed", st.optimizer.seed, "a seed from 0 to 4294967295",
+                                                              [](long x) { return x >= 0 && x <= 4294967295L; }));
+    st.optimizer.x_tolerance_relative = number_or(*o, "x_tolerance_relative", st.optimizer.x_tolerance_relative,
+                                                  "a relative tolerance in (0, 1)", [](double x) { return x > 0 && x < 1; });
+  }
+  if (st.space.free_names().empty() && st.space.ball_diameter_choices().size() < 2)
+    v.fail("at least one variable to vary (a {\"min\", \"max\"} range, or several ball_diameter values)");
+  return st;
+}
+
+optimizer::Study load_study_file(const std::string& file) { return read_study(JsonNode::load_file(file)); }
+
+}  // namespace millopt::io
