@@ -22,7 +22,8 @@ add_library(millopt_io
   io/snapshot_writer.cpp
   io/calibration_json.cpp
   io/plot.cpp
-  io/study_json.cpp)
+  io/study_json.cpp
+  io/journal.cpp)
 target_link_libraries(millopt_io PUBLIC millopt_mill millopt_grinding millopt_optimizer nlohmann_json::nlohmann_json)
 
 add_executable(millopt

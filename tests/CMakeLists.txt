@@ -26,7 +26,7 @@ add_test(NAME cli.bad_scene_inputs
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/bad_inputs.sh $<TARGET_FILE:millopt> ${CMAKE_CURRENT_SOURCE_DIR}/inputs/bad)
 set_tests_properties(cli.bad_scene_inputs PROPERTIES LABELS "cli")
 millopt_add_test(io_test LABELS io
-  SOURCES io/shipped_scenes_test.cpp io/study_json_test.cpp
+  SOURCES io/shipped_scenes_test.cpp io/study_json_test.cpp io/journal_test.cpp
   LIBS millopt_io)
 target_compile_definitions(io_test PRIVATE MILLOPT_STUDIES_DIR="${CMAKE_SOURCE_DIR}/studies")
 millopt_add_test(grinding_test LABELS physics
