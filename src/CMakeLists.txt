@@ -30,6 +30,7 @@ add_executable(millopt
   cli/main.cpp
   cli/simulate_command.cpp
   cli/calibrate_command.cpp
+  cli/optimize_command.cpp
   cli/dem_cache.cpp)
 target_link_libraries(millopt PRIVATE millopt_io CLI11::CLI11)
 

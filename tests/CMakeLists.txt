@@ -44,3 +44,6 @@ millopt_add_test(stability_test LABELS stability
 millopt_add_test(optimizer_test LABELS optimizer
   SOURCES optimizer/nlopt_driver_test.cpp optimizer/design_space_test.cpp optimizer/study_test.cpp
   LIBS millopt_optimizer)
+add_test(NAME cli.optimize_resume
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/optimize_resume.sh $<TARGET_FILE:millopt> ${CMAKE_CURRENT_SOURCE_DIR}/inputs/study-tiny.json)
+set_tests_properties(cli.optimize_resume PROPERTIES LABELS "cli" TIMEOUT 900)

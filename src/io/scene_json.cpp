@@ -256,9 +256,9 @@ nlohmann::json scene_derived_json(const MillScene& s) {
 }  // namespace millopt::io
 
 namespace millopt::io {
-std::string scene_hash(const mill::MillScene& scene) {
+std::string text_hash(const std::string& text) {
   std::uint64_t h = 1469598103934665603ull;
-  for (unsigned char c : scene_to_json(scene).dump()) {
+  for (unsigned char c : text) {
     h ^= c;
     h *= 1099511628211ull;
   }
@@ -266,4 +266,6 @@ std::string scene_hash(const mill::MillScene& scene) {
   std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
   return buf;
 }
+
+std::string scene_hash(const mill::MillScene& scene) { return text_hash(scene_to_json(scene).dump()); }
 }  // namespace millopt::io

@@ -36,6 +36,8 @@ nlohmann::json scene_derived_json(const mill::MillScene& scene);
 }  // namespace millopt::io
 
 namespace millopt::io {
-// A short hash of the resolved scene (FNV-1a 64 of its canonical JSON), naming cached DEM runs.
+// FNV-1a 64 of a text, as 16 hex digits.
+std::string text_hash(const std::string& text);
+// A short hash of the resolved scene (of its canonical JSON), naming cached DEM runs.
 std::string scene_hash(const mill::MillScene& scene);
 }  // namespace millopt::io

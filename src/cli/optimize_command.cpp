@@ -1,0 +1,303 @@
+// The overnight job: NLopt over the free design variables, one DEM evaluation per design, every
+// evaluation journaled before the next starts, resumable by replaying the optimiser against the
+// journal (NLopt is deterministic given the same answers, so the replay retraces the same path).
+#include "cli/optimize_command.h"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+#include "build_info.h"
+#include "cli/exit_codes.h"
+#include "dem/numerical_failure.h"
+#include "io/atomic_file.h"
+#include "io/input_error.h"
+#include "io/journal.h"
+#include "io/scene_json.h"
+#include "io/study_json.h"
+#include "io/summary_json.h"
+#include "mill/filling.h"
+#include "mill/mill_run.h"
+#include "mill/stability.h"
+#include "nlopt_driver.h"
+#include "study.h"
+
+namespace millopt::cli {
+
+namespace {
+
+std::atomic<int> interrupts{0};
+void on_signal(int) {
+  if (interrupts.fetch_add(1) > 0) _exit(130);  // second signal: leave now; the journal is whole
+}
+
+struct Interrupted {};
+
+struct OptimizeOptions {
+  std::string study_file, out;
+  bool resume = false;
+  int threads = 0;
+};
+
+// Design vector written so that it reads back bit-identically (JSON doubles round-trip at 17 digits).
+nlohmann::json design_json(const optimizer::Design& d) {
+  return {{"ball_diameter", d.ball_diameter}, {"fin_height", d.fin_height}, {"fill", d.fill},
+          {"speed_fraction", d.speed_fraction}};
+}
+
+class Evaluator {
+ public:
+  Evaluator(const optimizer::Study& study, io::Journal& journal, int total)
+      : study_(study), journal_(journal), total_(total), start_(std::chrono::steady_clock::now()) {}
+
+  // One evaluation: from the journal when it already holds it, else by the DEM.
+  nlohmann::json evaluate(const std::vector<double>& x, double ball_choice) {
+    const int index = next_++;
+    if (index < static_cast<int>(journal_.records().size())) {
+      const nlohmann::json& r = journal_.records()[index];
+      if (r.at("x") != nlohmann::json(x) || r.at("ball_diameter_choice") != nlohmann::json(ball_choice))
+        throw std::runtime_error("the journal does not match the optimiser's replay at evaluation " + std::to_string(index) +
+                                 " (was the study or the program changed?)");
+      ++replayed_;
+      return r;
+    }
+    if (interrupts.load() > 0) throw Interrupted{};
+    const optimizer::Design d = study_.space.design_of(x, ball_choice);
+    mill::MillScene scene = study_.space.scene_of(d);
+    nlohmann::json rec = {{"index", index}, {"x", x}, {"ball_diameter_choice", ball_choice}, {"design", design_json(d)},
+                          {"balls", scene.balls.count}, {"pot_diameter", scene.pot.diameter},
+                          {"pot_length", scene.pot.length}, {"critical_speed_rpm", scene.critical_speed()},
+                          {"ball_mass", scene.balls.count * M_PI / 6 * std::pow(d.ball_diameter, 3) * scene.balls.density}};
+    const auto t0 = std::chrono::steady_clock::now();
+    try {
+      const mill::StabilityReport st0 = mill::analyse_stability(scene);
+      if (scene.run.time_step_auto) scene.run.time_step = st0.auto_time_step;
+      const mill::StabilityReport st = mill::analyse_stability(scene);
+      rec["time_step"] = scene.run.time_step;
+      rec["steps_per_contact"] = st.steps_per_contact;
+      if (st.beyond_limit())
+        throw std::invalid_argument("time step " + std::to_string(scene.run.time_step) + " s beyond this design's stability limit " +
+                                    std::to_string(st.stability_limit) + " s");
+      if (scene.balls.count < 1) throw std::invalid_argument("the filling holds no ball");
+      const mill::MillResult r = mill::run_mill(scene);
+      if (study_.relation.range_of(r.specific_impact_energy.mean) == grinding::KpRelation::Range::far_outside)
+        throw std::invalid_argument("E_W = " + std::to_string(r.specific_impact_energy.mean) + " J/(kg s) lies more than " +
+                                    std::to_string(grinding::far_outside_factor) + "x outside the calibrated range [" +
+                                    std::to_string(study_.relation.fitted_min) + ", " + std::to_string(study_.relation.fitted_max) + "]");
+      const optimizer::Objectives o = optimizer::objectives_of(study_, r.specific_impact_energy.mean,
+                                                               r.specific_impact_energy.stderr_, r.power.mean, scene.powder_mass);
+      rec.update({{"status", "ok"}, {"specific_impact_energy", r.specific_impact_energy.mean},
+                  {"specific_impact_energy_stderr", r.specific_impact_energy.stderr_}, {"power", r.power.mean},
+                  {"power_stderr", r.power.stderr_}, {"kp", o.kp}, {"kp_stderr", o.kp_stderr},
+                  {"grinding_time", o.grinding_time}, {"grinding_time_stderr", o.grinding_time_stderr},
+                  {"specific_energy", o.specific_energy}, {"throughput", o.throughput},
+                  {"objective", optimizer::objective_value(study_, o)}, {"powder_mass", scene.powder_mass},
+                  {"extrapolated", study_.relation.range_of(r.specific_impact_energy.mean) !=
+                                       grinding::KpRelation::Range::inside}});
+      rec["feasible"] = (study_.max_power <= 0 || r.power.mean <= study_.max_power) &&
+                        (study_.max_ball_mass <= 0 || rec["ball_mass"].get<double>() <= study_.max_ball_mass);
+    } catch (const dem::NumericalFailure& e) {
+      rec.update({{"status", "failed"}, {"reason", e.what()}, {"feasible", false}});
+    } catch (const std::invalid_argument& e) {  // charge does not fit, unreachable target, unstable step
+      rec.update({{"status", "failed"}, {"reason", e.what()}, {"feasible", false}});
+    }
+    rec["wall_time"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    journal_.append(rec);
+    progress(rec);
+    return rec;
+  }
+
+  int replayed() const { return replayed_; }
+
+ private:
+  void progress(const nlohmann::json& rec) {
+    if (rec["status"] == "ok" && rec["feasible"] == true && rec["objective"].get<double>() < best_) best_ = rec["objective"];
+    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    const int done_now = next_ - replayed_;
+    const double eta = done_now > 0 ? elapsed / done_now * std::max(0, total_ - next_) : 0;
+    std::printf("evaluation %d of at most %d: d %.1f mm, fin %.1f mm, J %.3f, N/Nc %.3f -> %s; best %s; ETA %.0f s\n",
+                next_, total_, rec["design"]["ball_diameter"].get<double>() * 1e3,
+                rec["design"]["fin_height"].get<double>() * 1e3, rec["design"]["fill"].get<double>(),
+                rec["design"]["speed_fraction"].get<double>(),
+                rec["status"] == "ok" ? (std::to_string(rec["objective"].get<double>()) + (rec["feasible"] == true ? "" : " (infeasible)")).c_str()
+                                      : ("failed: " + rec["reason"].get<std::string>()).c_str(),
+                std::isfinite(best_) ? std::to_string(best_).c_str() : "none yet", eta);
+    std::fflush(stdout);
+  }
+
+  const optimizer::Study& study_;
+  io::Journal& journal_;
+  int total_;
+  int next_ = 0, replayed_ = 0;
+  double best_ = INFINITY;
+  std::chrono::steady_clock::time_point start_;
+};
+
+std::string csv_of(const std::vector<nlohmann::json>& records) {
+  std::ostringstream c;
+  c.precision(10);
+  c << "index,status,ball_diameter_m,fin_height_m,fill,speed_fraction,balls,specific_impact_energy_J_per_kg_s,"
+       "specific_impact_energy_stderr,power_W,power_stderr,kp_per_root_s,kp_stderr,grinding_time_s,grinding_time_stderr,"
+       "specific_energy_kWh_per_t,throughput_kg_per_h,feasible,wall_time_s\n";
+  const auto num = [](const nlohmann::json& r, const char* k) { return r.contains(k) ? r[k].dump() : std::string(); };
+  for (const auto& r : records) {
+    const auto& d = r["design"];
+    c << r["index"] << ',' << r["status"].get<std::string>() << ',' << d["ball_diameter"] << ',' << d["fin_height"] << ','
+      << d["fill"] << ',' << d["speed_fraction"] << ',' << r["balls"] << ',' << num(r, "specific_impact_energy") << ','
+      << num(r, "specific_impact_energy_stderr") << ',' << num(r, "power") << ',' << num(r, "power_stderr") << ','
+      << num(r, "kp") << ',' << num(r, "kp_stderr") << ',' << num(r, "grinding_time") << ','
+      << num(r, "grinding_time_stderr") << ',' << num(r, "specific_energy") << ',' << num(r, "throughput") << ','
+      << r["feasible"] << ',' << r["wall_time"] << '\n';
+  }
+  return c.str();
+}
+
+int optimize(const OptimizeOptions& o) {
+  optimizer::Study study;
+  std::string study_text;
+  try {
+    const io::JsonNode root = io::JsonNode::load_file(o.study_file);
+    study = io::read_study(root);
+    std::ifstream cal(study.calibration_file);
+    std::stringstream cal_text;
+    cal_text << cal.rdbuf();
+    study_text = root.raw().dump() + cal_text.str();
+  } catch (const io::InputError& e) {
+    std::cerr << "millopt optimize: invalid study: " << e.what() << '\n';
+    return exit_invalid_input;
+  }
+  if (o.threads > 0) study.space.base.run.threads = o.threads;
+  study_text += "threads=" + std::to_string(study.space.base.run.threads);
+  const std::string hash = io::text_hash(study_text);
+  const std::string journal_path = o.out + "/journal.jsonl";
+  if (std::filesystem::exists(journal_path) && !o.resume) {
+    std::cerr << "millopt optimize: " << journal_path << " exists: pass --resume to continue that study, or choose another --out\n";
+    return exit_invalid_input;
+  }
+  io::prepare_output_directory(o.out);
+  std::unique_ptr<io::Journal> journal;
+  try {
+    journal = std::make_unique<io::Journal>(journal_path, hash);
+  } catch (const std::runtime_error& e) {
+    std::cerr << "millopt optimize: " << e.what() << '\n';
+    return exit_invalid_input;
+  }
+  if (journal->dropped_torn_line()) std::printf("journal: dropped a torn last line (interrupted write)\n");
+
+  const auto choices = study.space.ball_diameter_choices();
+  const int per_choice = std::max(1, study.optimizer.max_evaluations / static_cast<int>(choices.size()));
+  const bool continuous = !study.space.free_names().empty();
+  const int total = continuous ? per_choice * static_cast<int>(choices.size()) : static_cast<int>(choices.size());
+  std::printf("millopt optimize %s: study \"%s\" (%s), %s over %zu ball size%s x {%s}: at most %d evaluations%s\n",
+              o.study_file.c_str(), study.name.c_str(), hash.c_str(), study.optimizer.algorithm.c_str(), choices.size(),
+              choices.size() == 1 ? "" : "s", [&] {
+                std::string s;
+                for (const auto& n : study.space.free_names()) s += (s.empty() ? "" : ", ") + n;
+                return s;
+              }().c_str(), total, study.calibration_illustrative ? " (ILLUSTRATIVE calibration)" : "");
+  if (!journal->records().empty()) std::printf("resuming: %zu evaluations in the journal are replayed\n", journal->records().size());
+  std::fflush(stdout);
+
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  Evaluator evaluator(study, *journal, total);
+  std::vector<nlohmann::json> results;
+  int code = exit_ok;
+  try {
+    for (double choice : choices) {
+      if (!continuous) {
+        results.push_back(evaluator.evaluate({}, choice));
+        continue;
+      }
+      double worst = 0;  // failed designs score worse than every design seen so far
+      optimizer::OptimizerSettings settings = study.optimizer;
+      settings.max_evaluations = per_choice;
+      optimizer::minimize(
+          [&](const std::vector<double>& x) {
+            const nlohmann::json r = evaluator.evaluate(x, choice);
+            results.push_back(r);
+            if (r["status"] != "ok") return worst > 0 ? 2 * worst : 1e12;
+            const double v = r["objective"].get<double>();
+            const double penalised = r["feasible"] == true ? v : v + std::abs(v);  // constraints: penalty
+            worst = std::max(worst, std::abs(penalised));
+            return penalised;
+          },
+          study.space.lower(), study.space.upper(), study.space.start(), settings);
+    }
+  } catch (const Interrupted&) {
+    std::printf("interrupted after %zu evaluations; the journal is consistent. Resume with:\n  millopt optimize %s --out %s --resume\n",
+                journal->records().size(), o.study_file.c_str(), o.out.c_str());
+    code = 130;
+  }
+  std::signal(SIGINT, SIG_DFL);
+  std::signal(SIGTERM, SIG_DFL);
+
+  // Results from the journal: best overall, best per ball size, the top designs.
+  std::vector<nlohmann::json> ok;
+  for (const auto& r : journal->records())
+    if (r["status"] == "ok" && r["feasible"] == true) ok.push_back(r);
+  std::sort(ok.begin(), ok.end(), [](const nlohmann::json& a, const nlohmann::json& b) {
+    return a["objective"].get<double>() < b["objective"].get<double>();
+  });
+  nlohmann::json per_size = nlohmann::json::object();
+  for (const auto& r : ok) {
+    const std::string key = std::to_string(r["design"]["ball_diameter"].get<double>());
+    if (!per_size.contains(key)) per_size[key] = r;
+  }
+  nlohmann::json top = nlohmann::json::array();
+  for (const auto& r : ok) {
+    bool distinct = true;
+    for (const auto& t : top)
+      distinct = distinct && (std::abs(t["design"]["fill"].get<double>() - r["design"]["fill"].get<double>()) > 0.01 ||
+                              std::abs(t["design"]["speed_fraction"].get<double>() - r["design"]["speed_fraction"].get<double>()) > 0.01 ||
+                              std::abs(t["design"]["fin_height"].get<double>() - r["design"]["fin_height"].get<double>()) > 1e-3 ||
+                              t["design"]["ball_diameter"] != r["design"]["ball_diameter"]);
+    if (distinct && top.size() < 5) top.push_back(r);
+  }
+  io::write_file_atomically(o.out + "/evaluations.csv", csv_of(journal->records()));
+  nlohmann::json best = {{"study", study.name}, {"objective_kind", optimizer::objective_name(study.objective)},
+                         {"complete", code == exit_ok}, {"evaluations", journal->records().size()},
+                         {"calibration_illustrative", study.calibration_illustrative},
+                         {"best_per_ball_diameter", per_size}, {"top_designs", top},
+                         {"provenance", io::provenance_json(study.space.base.run.threads, study.optimizer.seed)}};
+  if (!ok.empty()) {
+    best.update(ok.front());
+    best["design"] = ok.front()["design"];
+  }
+  io::write_file_atomically(o.out + "/best.json", best.dump(2) + "\n");
+  if (ok.empty()) {
+    std::printf("no feasible design among %zu evaluations\n", journal->records().size());
+    return code == exit_ok ? exit_numerical_failure : code;
+  }
+  const auto& b = ok.front();
+  std::printf("best design: ball %.1f mm, fin %.1f mm, J %.3f, N/Nc %.3f: E_W %.4g +- %.2g J/(kg s), Kp %.4g s^-0.5, "
+              "grinding time %.4g +- %.2g s, power %.4g W\nwrote %s/best.json, evaluations.csv, journal.jsonl\n",
+              b["design"]["ball_diameter"].get<double>() * 1e3, b["design"]["fin_height"].get<double>() * 1e3,
+              b["design"]["fill"].get<double>(), b["design"]["speed_fraction"].get<double>(),
+              b["specific_impact_energy"].get<double>(), b["specific_impact_energy_stderr"].get<double>(),
+              b["kp"].get<double>(), b["grinding_time"].get<double>(), b["grinding_time_stderr"].get<double>(),
+              b["power"].get<double>(), o.out.c_str());
+  return code;
+}
+
+}  // namespace
+
+void add_optimize_command(CLI::App& app) {
+  auto o = std::make_shared<OptimizeOptions>();
+  CLI::App* cmd = app.add_subcommand("optimize", "Find the best mill designs for a study (NLopt over DEM evaluations)");
+  cmd->add_option("study", o->study_file, "Study file (JSON)")->required();
+  cmd->add_option("--out", o->out, "Output directory: journal.jsonl, best.json, evaluations.csv")->required();
+  cmd->add_flag("--resume", o->resume, "Continue the study journaled in --out");
+  cmd->add_option("--threads", o->threads, "Threads per evaluation (part of the study's identity)")->check(CLI::Range(1, 256));
+  cmd->callback([o] { throw CLI::RuntimeError(optimize(*o)); });
+}
+
+}  // namespace millopt::cli

@@ -1,0 +1,7 @@
+#pragma once
+#include <CLI/CLI.hpp>
+
+namespace millopt::cli {
+// `millopt optimize STUDY.json --out DIR [--resume] [--threads N]`
+void add_optimize_command(CLI::App& app);
+}  // namespace millopt::cli
