@@ -141,7 +141,7 @@ int calibrate(const CalibrateOptions& o) {
 
   io::PlotSpec plot{"Grinding rate against specific impact energy" + std::string(in.illustrative ? " (ILLUSTRATIVE data)" : ""),
                     "specific impact energy E_W [J/(kg s)]", "grinding rate Kp [s^-0.5]", false, false, {}};
-  io::Series points{"experiments (E_W +- standard error)", ew, kp, {}, false};
+  io::Series points{"experiments (Kp +- standard error)", ew, kp, {}, false};
   io::Series fitted{std::string("fit: ") + grinding::kp_form_name(rel.form), {}, {}, {}, true};
   for (int k = 0; k <= 50; ++k) {
     const double e = rel.fitted_min * 0.8 + (rel.fitted_max * 1.2 - rel.fitted_min * 0.8) * k / 50.0;

@@ -13,6 +13,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <sstream>
 
 #include "build_info.h"
@@ -20,6 +21,7 @@
 #include "dem/numerical_failure.h"
 #include "io/atomic_file.h"
 #include "io/input_error.h"
+#include "io/calibration_json.h"
 #include "io/journal.h"
 #include "io/scene_json.h"
 #include "io/study_json.h"
@@ -60,6 +62,19 @@ class Evaluator {
 
   // One evaluation: from the journal when it already holds it, else by the DEM.
   nlohmann::json evaluate(const std::vector<double>& x, double ball_choice) {
+    // NLopt may ask for a point again (the start after the noise probe, constraint calls): answer
+    // it from memory, without a new journal entry.
+    const auto key = std::make_pair(ball_choice, x);
+    if (const auto hit = seen_.find(key); hit != seen_.end()) return hit->second;
+    nlohmann::json r = evaluate_new(x, ball_choice);
+    seen_.emplace(key, r);
+    return r;
+  }
+
+  int replayed() const { return replayed_; }
+
+ private:
+  nlohmann::json evaluate_new(const std::vector<double>& x, double ball_choice) {
     const int index = next_++;
     if (index < static_cast<int>(journal_.records().size())) {
       const nlohmann::json& r = journal_.records()[index];
@@ -115,21 +130,24 @@ class Evaluator {
     return rec;
   }
 
-  int replayed() const { return replayed_; }
-
- private:
   void progress(const nlohmann::json& rec) {
     if (rec["status"] == "ok" && rec["feasible"] == true && rec["objective"].get<double>() < best_) best_ = rec["objective"];
     const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
     const int done_now = next_ - replayed_;
     const double eta = done_now > 0 ? elapsed / done_now * std::max(0, total_ - next_) : 0;
-    std::printf("evaluation %d of at most %d: d %.1f mm, fin %.1f mm, J %.3f, N/Nc %.3f -> %s; best %s; ETA %.0f s\n",
-                next_, total_, rec["design"]["ball_diameter"].get<double>() * 1e3,
-                rec["design"]["fin_height"].get<double>() * 1e3, rec["design"]["fill"].get<double>(),
-                rec["design"]["speed_fraction"].get<double>(),
-                rec["status"] == "ok" ? (std::to_string(rec["objective"].get<double>()) + (rec["feasible"] == true ? "" : " (infeasible)")).c_str()
-                                      : ("failed: " + rec["reason"].get<std::string>()).c_str(),
-                std::isfinite(best_) ? std::to_string(best_).c_str() : "none yet", eta);
+    const std::string outcome =
+        rec["status"] == "ok"
+            ? std::to_string(rec["objective"].get<double>()) + (rec["feasible"] == true ? "" : " (infeasible)")
+            : "failed: " + rec["reason"].get<std::string>();
+    char line[512];
+    std::snprintf(line, sizeof line, "evaluation %d of at most %d: d %.1f mm, fin %.1f mm, J %.3f, N/Nc %.3f -> %s; best %s; ETA %.0f s",
+                  next_, total_, rec["design"]["ball_diameter"].get<double>() * 1e3,
+                  rec["design"]["fin_height"].get<double>() * 1e3, rec["design"]["fill"].get<double>(),
+                  rec["design"]["speed_fraction"].get<double>(), outcome.c_str(),
+                  std::isfinite(best_) ? std::to_string(best_).c_str() : "none yet", eta);
+    // One updating line on a terminal, plain log lines otherwise.
+    if (tty_) std::printf("\r\033[K%s", line);
+    else std::printf("%s\n", line);
     std::fflush(stdout);
   }
 
@@ -139,6 +157,8 @@ class Evaluator {
   int next_ = 0, replayed_ = 0;
   double best_ = INFINITY;
   std::chrono::steady_clock::time_point start_;
+  std::map<std::pair<double, std::vector<double>>, nlohmann::json> seen_;
+  bool tty_ = ::isatty(1) != 0;
 };
 
 std::string csv_of(const std::vector<nlohmann::json>& records) {
@@ -158,6 +178,88 @@ std::string csv_of(const std::vector<nlohmann::json>& records) {
       << r["feasible"] << ',' << r["wall_time"] << '\n';
   }
   return c.str();
+}
+
+// The study as it will run: the input and everything derived from it.
+nlohmann::json resolved_study_json(const std::string& file, const optimizer::Study& st, int per_choice) {
+  const io::JsonNode input = io::JsonNode::load_file(file);
+  const auto& sp = st.space;
+  nlohmann::json vars = nlohmann::json::object();
+  const auto var = [](const optimizer::Variable& v) {
+    if (v.fixed) return nlohmann::json(*v.fixed);
+    if (!v.values.empty()) return nlohmann::json{{"values", v.values}};
+    return nlohmann::json{{"min", v.min}, {"max", v.max}};
+  };
+  vars["ball_diameter"] = var(sp.ball_diameter);
+  vars["fin_height"] = var(sp.fin_height);
+  vars["fill"] = var(sp.fill);
+  vars["speed_fraction"] = var(sp.speed_fraction);
+  mill::MillScene example = sp.scene_of(sp.design_of(sp.start(), sp.ball_diameter_choices().front()));
+  return {{"input", input.raw()},
+          {"resolved",
+           {{"pot_diameter", sp.pot_diameter()}, {"pot_length", sp.pot_length()}, {"volume", sp.volume},
+            {"critical_speed_rpm", mill::critical_speed_rpm(sp.pot_diameter())},
+            {"variables", vars}, {"free_variables", sp.free_names()}, {"evaluations_per_ball_diameter", per_choice},
+            {"objective", optimizer::objective_name(st.objective)}, {"max_power", st.max_power},
+            {"max_ball_mass", st.max_ball_mass},
+            {"grinding", {{"initial_d50", st.grinding.initial_d50}, {"target_d50", st.grinding.target_d50},
+                          {"limit_ratio", st.grinding.limit_ratio}}},
+            {"calibration", {{"file", st.calibration_file}, {"illustrative", st.calibration_illustrative},
+                             {"relation", io::kp_relation_json(st.relation)}}},
+            {"optimizer", {{"algorithm", st.optimizer.algorithm}, {"local_algorithm", st.optimizer.local_algorithm},
+                           {"max_evaluations", st.optimizer.max_evaluations}, {"seed", st.optimizer.seed},
+                           {"x_tolerance_relative", st.optimizer.x_tolerance_relative}}},
+            {"scene_at_start_point", io::scene_to_json(example)}}},
+          {"provenance", io::provenance_json(st.space.base.run.threads, st.optimizer.seed)}};
+}
+
+// A short timed probe of the start design: particle-steps per second, times the steps of a
+// full evaluation, gives the cost of one and of the whole study (printed, not journaled).
+void estimate_cost(const optimizer::Study& st, int total) {
+  mill::MillScene s = st.space.scene_of(st.space.design_of(st.space.start(), st.space.ball_diameter_choices().front()));
+  if (s.run.time_step_auto) s.run.time_step = mill::analyse_stability(s).auto_time_step;
+  const double full_steps = (s.run.settle_time + (s.run.warmup_revolutions + s.run.sample_revolutions) *
+                                                     s.revolution_period()) / s.run.time_step;
+  mill::MillScene probe = s;
+  probe.run.settle_time = 200 * s.run.time_step;
+  probe.run.warmup_revolutions = 0;
+  probe.run.batch_revolutions = 100 * s.run.time_step / s.revolution_period();
+  probe.run.sample_revolutions = 2;
+  if (probe.rocking) probe.run.batch_revolutions = 100 * s.run.time_step * probe.rocking->frequency;
+  try {
+    const mill::MillResult r = mill::run_mill(probe);
+    const double one = full_steps * s.balls.count / r.particle_steps_per_second;
+    std::printf("estimate: %.3g s per evaluation (%d balls, %.3g steps, %.3g particle-steps/s), %.2g h for %d evaluations\n",
+                one, s.balls.count, full_steps, r.particle_steps_per_second, one * total / 3600, total);
+  } catch (const std::exception& e) {
+    std::printf("estimate: the probe of the start design failed (%s)\n", e.what());
+  }
+}
+
+// The human-readable twin of best.json.
+std::string summary_markdown(const optimizer::Study& st, const nlohmann::json& best, bool complete) {
+  std::ostringstream md;
+  md << "# Optimisation: " << st.name << "\n\n";
+  if (st.calibration_illustrative)
+    md << "**The calibration is ILLUSTRATIVE (not measured): grinding times only show how the tool works.**\n\n";
+  if (!complete) md << "**Partial: the study was interrupted; resume it with --resume.**\n\n";
+  md << "Objective: " << optimizer::objective_name(st.objective) << "; evaluations: " << best["evaluations"] << ".\n\n";
+  md << "| rank | ball [mm] | fin [mm] | J | N/Nc | E_W [J/(kg s)] | Kp [s^-0.5] | grinding time [s] | power [W] | specific energy [kWh/t] |\n"
+        "|---|---|---|---|---|---|---|---|---|---|\n";
+  int rank = 1;
+  for (const auto& r : best["top_designs"]) {
+    char row[400];
+    std::snprintf(row, sizeof row, "| %d | %.1f | %.1f | %.3f | %.3f | %.4g +- %.2g | %.4g +- %.2g | %.4g +- %.2g | %.4g +- %.2g | %.4g |\n",
+                  rank++, r["design"]["ball_diameter"].get<double>() * 1e3, r["design"]["fin_height"].get<double>() * 1e3,
+                  r["design"]["fill"].get<double>(), r["design"]["speed_fraction"].get<double>(),
+                  r["specific_impact_energy"].get<double>(), r["specific_impact_energy_stderr"].get<double>(),
+                  r["kp"].get<double>(), r["kp_stderr"].get<double>(), r["grinding_time"].get<double>(),
+                  r["grinding_time_stderr"].get<double>(), r["power"].get<double>(), r["power_stderr"].get<double>(),
+                  r["specific_energy"].get<double>());
+    md << row;
+  }
+  md << "\nEvery evaluation: evaluations.csv; the journal: journal.jsonl; the resolved study: study.resolved.json.\n";
+  return md.str();
 }
 
 int optimize(const OptimizeOptions& o) {
@@ -204,6 +306,8 @@ int optimize(const OptimizeOptions& o) {
                 return s;
               }().c_str(), total, study.calibration_illustrative ? " (ILLUSTRATIVE calibration)" : "");
   if (!journal->records().empty()) std::printf("resuming: %zu evaluations in the journal are replayed\n", journal->records().size());
+  io::write_file_atomically(o.out + "/study.resolved.json", resolved_study_json(o.study_file, study, per_choice).dump(2) + "\n");
+  estimate_cost(study, total);
   std::fflush(stdout);
 
   std::signal(SIGINT, on_signal);
@@ -220,17 +324,35 @@ int optimize(const OptimizeOptions& o) {
       double worst = 0;  // failed designs score worse than every design seen so far
       optimizer::OptimizerSettings settings = study.optimizer;
       settings.max_evaluations = per_choice;
+      // The start point first: its standard error sets the stopping tolerance above the noise.
+      const nlohmann::json first = evaluator.evaluate(study.space.start(), choice);
+      results.push_back(first);
+      if (first["status"] == "ok") {
+        const double relative = first["grinding_time_stderr"].get<double>() / first["grinding_time"].get<double>();
+        settings.f_tolerance_absolute = 2.0 * relative * std::abs(first["objective"].get<double>());
+      }
+      // Constraints go to NLopt where the algorithm takes them, and are a penalty otherwise.
+      const bool native = optimizer::algorithm_takes_constraints(settings.algorithm);
+      std::vector<optimizer::Constraint> constraints;
+      const auto limit = [&](const char* key, double bound) {
+        return [&, key, bound](const std::vector<double>& x) {
+          const nlohmann::json r = evaluator.evaluate(x, choice);  // answered from memory
+          return r["status"] == "ok" && r.contains(key) ? r[key].get<double>() - bound : std::abs(bound);
+        };
+      };
+      if (native && study.max_power > 0) constraints.push_back({"max_power", limit("power", study.max_power), 0.0});
+      if (native && study.max_ball_mass > 0) constraints.push_back({"max_ball_mass", limit("ball_mass", study.max_ball_mass), 0.0});
       optimizer::minimize(
           [&](const std::vector<double>& x) {
             const nlohmann::json r = evaluator.evaluate(x, choice);
             results.push_back(r);
             if (r["status"] != "ok") return worst > 0 ? 2 * worst : 1e12;
             const double v = r["objective"].get<double>();
-            const double penalised = r["feasible"] == true ? v : v + std::abs(v);  // constraints: penalty
+            const double penalised = r["feasible"] == true || native ? v : v + std::abs(v);
             worst = std::max(worst, std::abs(penalised));
             return penalised;
           },
-          study.space.lower(), study.space.upper(), study.space.start(), settings);
+          study.space.lower(), study.space.upper(), study.space.start(), settings, constraints);
     }
   } catch (const Interrupted&) {
     std::printf("interrupted after %zu evaluations; the journal is consistent. Resume with:\n  millopt optimize %s --out %s --resume\n",
@@ -239,6 +361,7 @@ int optimize(const OptimizeOptions& o) {
   }
   std::signal(SIGINT, SIG_DFL);
   std::signal(SIGTERM, SIG_DFL);
+  if (::isatty(1)) std::printf("\n");
 
   // Results from the journal: best overall, best per ball size, the top designs.
   std::vector<nlohmann::json> ok;
@@ -273,6 +396,7 @@ int optimize(const OptimizeOptions& o) {
     best["design"] = ok.front()["design"];
   }
   io::write_file_atomically(o.out + "/best.json", best.dump(2) + "\n");
+  io::write_file_atomically(o.out + "/summary.md", summary_markdown(study, best, code == exit_ok));
   if (ok.empty()) {
     std::printf("no feasible design among %zu evaluations\n", journal->records().size());
     return code == exit_ok ? exit_numerical_failure : code;
