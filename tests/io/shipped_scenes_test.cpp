@@ -64,3 +64,24 @@ TEST(ShippedScenes, ResolvedSceneReadsBackToTheSameScene) {
 
 }  // namespace
 }  // namespace millopt
+
+#include "io/study_json.h"
+
+namespace millopt {
+namespace {
+
+TEST(ShippedStudies, EveryStudyLoadsWithItsCalibration) {
+  int count = 0;
+  for (const auto& e : std::filesystem::directory_iterator(MILLOPT_STUDIES_DIR)) {
+    const std::string name = e.path().filename().string();
+    if (name != "quickstart.json" && name.find("-optimize.json") == std::string::npos) continue;
+    const optimizer::Study s = io::load_study_file(e.path().string());
+    EXPECT_FALSE(s.space.free_names().empty()) << name;
+    EXPECT_TRUE(s.calibration_illustrative) << name << ": the shipped calibration is illustrative";
+    ++count;
+  }
+  EXPECT_EQ(count, 5);
+}
+
+}  // namespace
+}  // namespace millopt
