@@ -1,13 +1,13 @@
 #!/usr/bin/env bash
-# Runs every case of tests/inputs/bad/ through `millopt simulate` (scene-*) or `millopt calibrate`
-# (calibration-*): each must exit 2, name its file and the expected fragment
+# Runs every case of tests/inputs/bad/ through `millopt simulate` (scene-*), `millopt calibrate`
+# (calibration-*) or `millopt optimize` (study-*): each must exit 2, name its file and the expected fragment
 # (file: /json/path: message) on stderr, and write nothing.
 set -u
 millopt=$1
 corpus=$2
 failed=0 passed=0
-for input in "$corpus"/scene-*.json "$corpus"/calibration-*.json; do
-  case $(basename "$input") in scene-*) command=simulate ;; *) command=calibrate ;; esac
+for input in "$corpus"/scene-*.json "$corpus"/calibration-*.json "$corpus"/study-*.json; do
+  case $(basename "$input") in scene-*) command=simulate ;; calibration-*) command=calibrate ;; *) command=optimize ;; esac
   expect_file=${input%.json}.expect
   expected=$(cat "$expect_file")
   out=$(mktemp -d)/never-created
