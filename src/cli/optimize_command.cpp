@@ -313,12 +313,11 @@ int optimize(const OptimizeOptions& o) {
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   Evaluator evaluator(study, *journal, total);
-  std::vector<nlohmann::json> results;
   int code = exit_ok;
   try {
     for (double choice : choices) {
       if (!continuous) {
-        results.push_back(evaluator.evaluate({}, choice));
+        evaluator.evaluate({}, choice);
         continue;
       }
       double worst = 0;  // failed designs score worse than every design seen so far
@@ -326,7 +325,6 @@ int optimize(const OptimizeOptions& o) {
       settings.max_evaluations = per_choice;
       // The start point first: its standard error sets the stopping tolerance above the noise.
       const nlohmann::json first = evaluator.evaluate(study.space.start(), choice);
-      results.push_back(first);
       if (first["status"] == "ok") {
         const double relative = first["grinding_time_stderr"].get<double>() / first["grinding_time"].get<double>();
         settings.f_tolerance_absolute = 2.0 * relative * std::abs(first["objective"].get<double>());
@@ -345,7 +343,6 @@ int optimize(const OptimizeOptions& o) {
       optimizer::minimize(
           [&](const std::vector<double>& x) {
             const nlohmann::json r = evaluator.evaluate(x, choice);
-            results.push_back(r);
             if (r["status"] != "ok") return worst > 0 ? 2 * worst : 1e12;
             const double v = r["objective"].get<double>();
             const double penalised = r["feasible"] == true || native ? v : v + std::abs(v);

@@ -25,6 +25,17 @@ dem::ElasticMaterial read_material(const JsonNode& n, const dem::ElasticMaterial
   return m;
 }
 
+mill::Rocking read_rocking(const JsonNode& r) {
+  r.expect_object({"swings_per_minute", "amplitude_deg"});
+  mill::Rocking rock;
+  rock.frequency = r.at("swings_per_minute").number("a swing frequency in swings per minute, > 0 and <= 600",
+                                                    [](double v) { return v > 0 && v <= 600; }) / 60.0;
+  // The paper gives no amplitude: it must be stated.
+  rock.amplitude = r.at("amplitude_deg").number("a swing amplitude in degrees, >= 0 and < 90",
+                                                [](double v) { return v >= 0 && v < 90; }) * std::numbers::pi / 180.0;
+  return rock;
+}
+
 double read_friction(const JsonNode& n, double fallback) {
   return number_or(n, "friction", fallback, "a friction coefficient >= 0 and <= 10",
                    [](double v) { return v >= 0.0 && v <= 10.0; });
@@ -59,16 +70,7 @@ void read_mill(const JsonNode& m, MillScene& s) {
                                                             [](double v) { return v > 0 && v <= 10; });
     s.speed_rpm = f * mill::critical_speed_rpm(s.pot.diameter);
   }
-  if (const auto r = m.find("rocking")) {
-    r->expect_object({"swings_per_minute", "amplitude_deg"});
-    mill::Rocking rock;
-    rock.frequency = r->at("swings_per_minute").number("a swing frequency in swings per minute, > 0 and <= 600",
-                                                       [](double v) { return v > 0 && v <= 600; }) / 60.0;
-    // The paper gives no amplitude: it must be stated.
-    rock.amplitude = r->at("amplitude_deg").number("a swing amplitude in degrees, >= 0 and < 90",
-                                                   [](double v) { return v >= 0 && v < 90; }) * std::numbers::pi / 180.0;
-    s.rocking = rock;
-  }
+  if (const auto r = m.find("rocking")) s.rocking = read_rocking(*r);
 }
 
 void read_balls(const JsonNode& b, MillScene& s) {

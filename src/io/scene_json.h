@@ -23,6 +23,7 @@ mill::MillScene load_scene_file(const std::string& file, const SceneOptions& opt
 // Parts of a scene shared with study files, which describe a family of scenes.
 dem::ElasticMaterial read_material(const JsonNode& n, const dem::ElasticMaterial& fallback);
 double read_friction(const JsonNode& n, double fallback);
+mill::Rocking read_rocking(const JsonNode& n);
 void read_contact(const JsonNode& c, mill::MillScene& s);
 void read_run(const JsonNode& r, mill::MillScene& s);  // needs s.balls.diameter for the skin bound
 void apply_time_step_policy(const JsonNode& scene_node, mill::MillScene& s, const SceneOptions& options);

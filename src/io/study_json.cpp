@@ -83,15 +83,7 @@ optimizer::Study read_study(const JsonNode& n) {
                                                       [slot](double v) { return v > 0 && v < slot; })
                               : 0.0;
   }
-  if (const auto r = m.find("rocking")) {
-    r->expect_object({"swings_per_minute", "amplitude_deg"});
-    mill::Rocking rock;
-    rock.frequency = r->at("swings_per_minute").number("a swing frequency in swings per minute, > 0 and <= 600",
-                                                       [](double v) { return v > 0 && v <= 600; }) / 60.0;
-    rock.amplitude = r->at("amplitude_deg").number("a swing amplitude in degrees, >= 0 and < 90",
-                                                   [](double v) { return v >= 0 && v < 90; }) * std::numbers::pi / 180.0;
-    base.rocking = rock;
-  }
+  if (const auto r = m.find("rocking")) base.rocking = read_rocking(*r);
 
   // Materials, contact law and run settings, as in a scene.
   if (const auto b = n.find("balls")) {

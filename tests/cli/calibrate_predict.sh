@@ -5,10 +5,7 @@
 set -u
 millopt=$1
 input=$2
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-failed=0 passed=0
-check() { if eval "$2"; then passed=$((passed + 1)); else echo "FAIL: $1"; failed=$((failed + 1)); fi; }
+source "$(dirname "$0")/check.sh"
 
 "$millopt" calibrate "$input" --out "$work/cal" > "$work/log1" 2>&1
 rc=$?
@@ -52,5 +49,4 @@ sed 's/"specific_impact_energy": [0-9][0-9.e+-]*/"specific_impact_energy": 1e6/'
 rc=$?
 check "E_W far outside the calibrated range refused (got $rc)" '[[ $rc -eq 2 ]] && grep -q "outside the calibrated range" "$work/p3"'
 
-echo "$passed passed, $failed failed"
-[[ $failed -eq 0 ]]
+finish

@@ -6,10 +6,7 @@
 set -u
 millopt=$1
 study=$2
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-failed=0 passed=0
-check() { if eval "$2"; then passed=$((passed + 1)); else echo "FAIL: $1"; failed=$((failed + 1)); fi; }
+source "$(dirname "$0")/check.sh"
 # The journal without its timings: what must agree between runs.
 numbers() { python3 -c "
 import json, sys
@@ -60,5 +57,4 @@ rm -f "$(dirname "$study")/.bad-study-$$.json"
 check "unknown algorithm: exit 2 (got $rc)" '[[ $rc -eq 2 ]] && grep -q "/optimizer/algorithm" "$work/bad.log"'
 check "nothing written for an invalid study" '[[ ! -e $work/bad ]]'
 
-echo "$passed passed, $failed failed"
-[[ $failed -eq 0 ]]
+finish

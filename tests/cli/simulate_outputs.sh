@@ -3,10 +3,7 @@
 # and PVD, and a numerical blow-up ending in exit 3 with the diagnosis in summary.json.
 set -u
 millopt=$1
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-failed=0 passed=0
-check() { if eval "$2"; then passed=$((passed + 1)); else echo "FAIL: $1"; failed=$((failed + 1)); fi; }
+source "$(dirname "$0")/check.sh"
 
 cat > "$work/tiny.json" <<'JSON'
 {"mill": {"diameter": 0.08, "length": 0.04, "fins": {"count": 2, "height": 0.005, "width": 0.004},
@@ -46,5 +43,4 @@ check "unstable scene exits 3 (got $rc)" '[[ $rc -eq 3 ]]'
 check "failure diagnosis in summary.json" "grep -q '\"failure\"' '$work/stiff/summary.json'"
 check "diagnosis names step and ball" "grep -q 'numerical failure at step' '$work/log2'"
 
-echo "$passed passed, $failed failed"
-[[ $failed -eq 0 ]]
+finish
