@@ -34,7 +34,10 @@ struct RunSettings {
   int sample_revolutions = 3;       // sampled window (>= 2: the batches give the standard error)
   std::uint32_t seed = 1;           // initial placement
   int threads = 1;
-  ImpactSpeed impact_speed = ImpactSpeed::full;  // which speed E_W uses (both are recorded)
+  // Which speed E_W uses (both are recorded). The normal one by default: with the full relative
+  // speed, the re-contacts of balls sliding along a wall or a fin ("chatter") count their sliding
+  // speed as impact speed and dominate E_W (see README).
+  ImpactSpeed impact_speed = ImpactSpeed::normal;
   double neighbour_skin = 0.0;      // [m]; 0 = 0.2 x ball radius
   // Length of one sampling batch in revolutions (not a scene key: short probes and tests use
   // it); a rocking mill's batches are swing periods regardless.

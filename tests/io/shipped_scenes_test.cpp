@@ -14,6 +14,7 @@ std::vector<std::string> shipped_scenes(const std::string& only = "") {
   for (const auto& e : std::filesystem::directory_iterator(MILLOPT_STUDIES_DIR)) {
     const std::string name = e.path().filename().string();
     if (!only.empty() && name.find(only) == std::string::npos) continue;
+    if (name.find("-optimize.json") != std::string::npos) continue;  // studies, not scenes
     if (e.path().extension() == ".json" && (name.rfind("paper-", 0) == 0 || name.rfind("lab-", 0) == 0))
       out.push_back(e.path().string());
   }
