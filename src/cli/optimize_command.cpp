@@ -101,6 +101,9 @@ class Evaluator {
       if (st.beyond_limit())
         throw std::invalid_argument("time step " + std::to_string(scene.run.time_step) + " s beyond this design's stability limit " +
                                     std::to_string(st.stability_limit) + " s");
+      if (st.too_soft())
+        throw std::invalid_argument("balls too soft for this design: expected overlap " +
+                                    std::to_string(st.expected_overlap_ratio * 100) + " % of the radius");
       if (scene.balls.count < 1) throw std::invalid_argument("the filling holds no ball");
       const mill::MillResult r = mill::run_mill(scene);
       if (study_.relation.range_of(r.specific_impact_energy.mean) == grinding::KpRelation::Range::far_outside)

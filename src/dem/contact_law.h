@@ -6,6 +6,7 @@
 // Conventions: n is the unit normal pointing from the other body towards this ball, overlap > 0,
 // v_rel the velocity of this ball's surface relative to the other body's at the contact point
 // (so v_rel . n < 0 while approaching). The force returned acts on this ball.
+#include <algorithm>
 #include <cmath>
 
 #include "dem/contact_params.h"
@@ -29,6 +30,9 @@ struct LinearVoigt {
     const double kt = kn * p.tangential_ratio;
     return {kn, kt, 2.0 * p.damping_ratio * std::sqrt(m_eff * kn), 2.0 * p.damping_ratio * std::sqrt(m_eff * kt)};
   }
+  static double tangential_stiffness(const ContactParams& p, double /*overlap*/, double r_eff) {
+    return p.hertz_coefficient * std::sqrt(r_eff) * p.tangential_ratio;
+  }
 };
 
 // "hertz-mindlin": F_n = K_n delta^(3/2) with K_n from Eq. 3-4, k_t = 8 G* sqrt(R* delta), dashpots
@@ -43,6 +47,9 @@ struct HertzMindlin {
     const double sn = 1.5 * kn;
     return {kn, kt, 2.0 * p.damping_ratio * std::sqrt(m_eff * sn), 2.0 * p.damping_ratio * std::sqrt(m_eff * kt)};
   }
+  static double tangential_stiffness(const ContactParams& p, double overlap, double r_eff) {
+    return p.mindlin_coefficient * std::sqrt(r_eff * std::max(overlap, 0.0));
+  }
 };
 
 struct ContactForce {
@@ -50,6 +57,7 @@ struct ContactForce {
   Vec3 tangential;     // its tangential part [N] (for the torque)
   double normal;       // normal magnitude after the no-tension clamp [N]
   bool clamped;        // the dashpot would have pulled: force set to zero
+  double dissipated;   // energy the dashpots, the slider and the clamp remove in this step [J]
 };
 
 // One contact: normal spring-dashpot without tension, tangential spring-dashpot on the
@@ -60,9 +68,18 @@ inline ContactForce contact_force(const ContactParams& p, const Vec3& n, double 
                                   double m_eff, double r_eff, double dt, Vec3& spring) {
   const Stiffness s = Law::stiffness(p, overlap, m_eff, r_eff);
   const double vn = v_rel.dot(n);
-  double fn = s.kn * overlap - s.eta_n * vn;
+  const double fn_elastic = s.kn * overlap;
+  double fn = fn_elastic - s.eta_n * vn;
   const bool clamped = fn < 0.0;
   if (clamped) fn = 0.0;
+  // Losses, for the energy balance. The forces act over the step with the full-step velocity,
+  // which the pair loop does not have yet: it is estimated from the half-step one with this
+  // contact's own force (the second half kick; relative tangential acceleration 7/2 F_t / m* for
+  // spheres, translation plus rotation). Without that correction the losses would be overstated
+  // by about zeta w dt (25 % at 8 steps per contact, measured).
+  // Normal: the work of the force beyond its elastic part, (F_el - F_n) v_n dt; with the clamp
+  // the elastic energy released while separating is lost too.
+  double dissipated = (fn_elastic - fn) * (vn + 0.5 * dt * fn / m_eff) * dt;
 
   const Vec3 vt = v_rel - vn * n;
   // Rotate the stored displacement into the current tangent plane, keeping its length.
@@ -72,6 +89,9 @@ inline ContactForce contact_force(const ContactParams& p, const Vec3& n, double 
     const double new2 = spring.squaredNorm();
     if (new2 > 0.0) spring *= std::sqrt(len2 / new2);
   }
+  // Stored energy with the previous step's stiffness (overlap then: overlap + v_n dt), so that the
+  // stored energies telescope over a contact even where the stiffness follows the overlap.
+  const double stored_before = 0.5 * Law::tangential_stiffness(p, overlap + vn * dt, r_eff) * len2;
   spring += vt * dt;
   Vec3 ft = -s.kt * spring - s.eta_t * vt;
   const double ft2 = ft.squaredNorm();
@@ -81,7 +101,10 @@ inline ContactForce contact_force(const ContactParams& p, const Vec3& n, double 
     ft *= cap / std::sqrt(ft2);
     spring = s.kt > 0.0 ? Vec3(-ft / s.kt) : Vec3::Zero();
   }
-  return {fn * n + ft, ft, fn, clamped};
+  // Tangential: the work done on the contact less the change of the spring's stored energy.
+  dissipated += -(ft.dot(vt) + 1.75 * dt * ft.squaredNorm() / m_eff) * dt -
+                (0.5 * s.kt * spring.squaredNorm() - stored_before);
+  return {fn * n + ft, ft, fn, clamped, dissipated};
 }
 
 }  // namespace millopt::dem

@@ -54,7 +54,7 @@ class Engine {
          Sink& sink)
       : settings_(checked(settings, particles)), ball_ball_(ball_ball), p_(particles), boundary_(boundary),
         sink_(sink), list_(settings_.skin, settings_.threads), acc_(settings_.threads),
-        clamps_(settings_.threads, 0), max_overlap_(settings_.threads, 0.0) {}
+        clamps_(settings_.threads, 0), max_overlap_(settings_.threads, 0.0), tallies_(settings_.threads) {}
 
   // Advances `steps` steps. Throws NumericalFailure on a non-finite state or a ball that left
   // the boundary; the state is then the one of the failing step.
@@ -85,8 +85,25 @@ class Engine {
   const StageTimes& stage_times() const { return times_; }
   // Damped contacts whose force would have been tensile, set to zero instead.
   long tensile_clamps() const { long c = 0; for (long v : clamps_) c += v; return c; }
-  // Largest ball-ball overlap seen, relative to the smaller radius.
+  // Largest ball-ball overlap seen, relative to the smaller radius, and the caller id of a ball in
+  // that contact.
   double max_overlap_ratio() const { return *std::max_element(max_overlap_.begin(), max_overlap_.end()); }
+  std::uint32_t max_overlap_ball() const {
+    const auto t = std::max_element(max_overlap_.begin(), max_overlap_.end()) - max_overlap_.begin();
+    return tallies_[t].max_overlap_ball;
+  }
+  // Energy the ball-ball contacts dissipated since the last call [J]; then cleared.
+  double take_dissipation() {
+    double w = 0;
+    for (auto& t : tallies_) { w += t.dissipated; t.dissipated = 0.0; }
+    return w;
+  }
+  // Largest ball speed times the step since the last call, relative to the smallest radius; then cleared.
+  double take_max_step_travel() {
+    double v = 0;
+    for (auto& t : tallies_) { v = std::max(v, t.max_speed2); t.max_speed2 = 0.0; }
+    return std::sqrt(v) * settings_.time_step / p_.min_radius();
+  }
   // Contacts (touching pairs) in the current list.
   std::size_t touching_pairs() const {
     std::size_t c = 0;
@@ -96,6 +113,11 @@ class Engine {
 
  private:
   struct Accumulator { std::vector<double> fx, fy, fz, tx, ty, tz; };
+  struct alignas(64) Tally {  // per thread, on its own cache line
+    double dissipated = 0.0;    // by ball-ball contacts [J]
+    double max_speed2 = 0.0;    // [m^2/s^2]
+    std::uint32_t max_overlap_ball = 0;  // caller id
+  };
 
   static EngineSettings checked(EngineSettings s, const Particles& p) {
     if (!(s.time_step > 0.0) || !std::isfinite(s.time_step))
@@ -133,12 +155,15 @@ class Engine {
     const int T = settings_.threads;
 #pragma omp parallel num_threads(T)
     for (int t = omp_get_thread_num(); t < T; t += omp_get_num_threads()) {
+      double v2max = tallies_[t].max_speed2;
       for (std::size_t i = list_.range_begin(t); i < list_.range_end(t); ++i) {
         const double im = p_.inv_mass[i], ii = p_.inv_inertia[i];
         p_.vx[i] += half * p_.fx[i] * im; p_.vy[i] += half * p_.fy[i] * im; p_.vz[i] += half * p_.fz[i] * im;
         p_.wx[i] += half * p_.tx[i] * ii; p_.wy[i] += half * p_.ty[i] * ii; p_.wz[i] += half * p_.tz[i] * ii;
         p_.x[i] += dt * p_.vx[i]; p_.y[i] += dt * p_.vy[i]; p_.z[i] += dt * p_.vz[i];
+        v2max = std::max(v2max, p_.vx[i] * p_.vx[i] + p_.vy[i] * p_.vy[i] + p_.vz[i] * p_.vz[i]);
       }
+      tallies_[t].max_speed2 = v2max;
     }
     worst = list_.max_displacement(p_);
     if (!std::isfinite(worst)) fail_first_nonfinite();
@@ -168,7 +193,7 @@ class Engine {
     for (auto* v : {&a.fx, &a.fy, &a.fz, &a.tx, &a.ty, &a.tz}) std::fill(v->begin() + lo, v->begin() + span_end, 0.0);
     const double dt = settings_.time_step;
     long clamps = 0;
-    double worst_overlap = max_overlap_[t];
+    double worst_overlap = max_overlap_[t], dissipated = 0.0;
     for (std::size_t i = lo; i < hi; ++i) {
       const Vec3 xi(p_.x[i], p_.y[i], p_.z[i]), vi(p_.vx[i], p_.vy[i], p_.vz[i]), wi(p_.wx[i], p_.wy[i], p_.wz[i]);
       const double ri = p_.radius[i], mi = p_.mass[i];
@@ -199,7 +224,11 @@ class Engine {
         const ContactForce cf = contact_force<Law>(ball_ball_, n, overlap, v_rel, m_eff, r_eff, dt, spring);
         list_.spring_x[k] = spring.x(); list_.spring_y[k] = spring.y(); list_.spring_z[k] = spring.z();
         clamps += cf.clamped;
-        worst_overlap = std::max(worst_overlap, overlap / std::min(ri, rj));
+        dissipated += cf.dissipated;
+        if (overlap > worst_overlap * std::min(ri, rj)) {  // rare: only when the record is beaten
+          worst_overlap = overlap / std::min(ri, rj);
+          tallies_[t].max_overlap_ball = p_.id[i];
+        }
         const Vec3 c = n.cross(cf.tangential);
         fi += cf.force;
         ti -= ri * c;
@@ -211,6 +240,7 @@ class Engine {
     }
     clamps_[t] += clamps;
     max_overlap_[t] = worst_overlap;
+    tallies_[t].dissipated += dissipated;
   }
 
   void finish(int t, bool kick) {
@@ -263,6 +293,7 @@ class Engine {
   std::vector<Accumulator> acc_;
   std::vector<long> clamps_;
   std::vector<double> max_overlap_;
+  std::vector<Tally> tallies_;
   std::vector<std::size_t> escaped_;
   StageTimes times_;
   double time_ = 0.0;

@@ -57,4 +57,8 @@ double Particles::max_radius() const {
   return radius.empty() ? 0.0 : *std::max_element(radius.begin(), radius.end());
 }
 
+double Particles::min_radius() const {
+  return radius.empty() ? 0.0 : *std::min_element(radius.begin(), radius.end());
+}
+
 }  // namespace millopt::dem

@@ -42,6 +42,7 @@ struct Particles {
   std::size_t index_of(std::uint32_t caller_id) const;
 
   double max_radius() const;
+  double min_radius() const;
 };
 
 }  // namespace millopt::dem

@@ -44,14 +44,24 @@ class PlaneWalls {
                                                    thread, sink);
       force += wf.force;
       torque += wf.torque;
+      dissipated_[thread].value += wf.dissipated;
     }
     return inside;
+  }
+
+  // Energy the wall contacts dissipated since the last call [J]; then cleared.
+  double take_dissipation() {
+    double d = 0;
+    for (auto& t : dissipated_) { d += t.value; t.value = 0.0; }
+    return d;
   }
 
  private:
   std::vector<PlaneWall> walls_;
   ContactParams params_;
   WallHistory history_;
+  struct alignas(64) Tally { double value = 0.0; };
+  std::vector<Tally> dissipated_ = std::vector<Tally>(256);  // per thread (at most 256, as scenes allow)
 };
 
 }  // namespace millopt::dem

@@ -47,6 +47,7 @@ struct WallHistory {
 struct WallForce {
   Vec3 force;   // on the ball [N]
   Vec3 torque;  // on the ball about its centre [N m]
+  double dissipated;  // energy the contact removed in this step [J]
 };
 
 // Ball (centre velocity v, angular velocity w, radius r, mass m) against the surface contact `c`,
@@ -65,7 +66,7 @@ inline WallForce wall_contact_force(const ContactParams& p, const SurfaceContact
   // paper Eq. 4: ball-wall K_n uses sqrt(r_i); the wall is infinitely massive, so m* = m.
   const ContactForce cf = contact_force<Law>(p, c.normal, c.overlap, v_rel, m, r, dt, spring);
   s[0] = spring.x(); s[1] = spring.y(); s[2] = spring.z();
-  return {cf.force, -r * c.normal.cross(cf.tangential)};
+  return {cf.force, -r * c.normal.cross(cf.tangential), cf.dissipated};
 }
 
 }  // namespace millopt::dem

@@ -176,6 +176,15 @@ void apply_time_step_policy(const JsonNode& n, mill::MillScene& s, const SceneOp
     throw InputError(n.file(), n.path() + "/run/time_step", "default time step " + std::to_string(s.run.time_step) +
                                                                 " s is too large: expected " + msg);
   }
+  if (st.too_soft() && !options.allow_unstable) {
+    const JsonNode balls = n.at("balls");
+    balls.find("youngs_modulus").value_or(balls).fail(
+        "balls stiff enough for the expected impacts: the largest expected overlap is " +
+        std::to_string(st.expected_overlap_ratio * 100).substr(0, 5) + " % of the ball radius (at " +
+        std::to_string(st.max_impact_speed).substr(0, 4) + " m/s), above the " +
+        std::to_string(mill::refuse_overlap_ratio * 100).substr(0, 2) +
+        " % bound; raise the Young's modulus, or pass --allow-unstable");
+  }
 }
 
 MillScene read_scene(const JsonNode& n, const SceneOptions& options) {

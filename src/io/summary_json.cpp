@@ -55,7 +55,17 @@ json summary_json(const mill::MillScene& scene, const mill::MillResult& r) {
   json batches = json::array();
   for (const auto& b : r.batches)
     batches.push_back({{"duration", b.duration}, {"specific_impact_energy", b.specific_impact_energy},
-                       {"power", b.power}, {"swing_power", b.swing_power}, {"collisions", b.collisions}});
+                       {"power", b.power}, {"swing_power", b.swing_power}, {"collisions", b.collisions},
+                       {"energy_balance_relative_error", b.energy.relative_error()}});
+  json stability = stability_json(scene, mill::analyse_stability(scene));
+  const auto& e = r.energy_balance;
+  stability["measured"] = {{"max_overlap_ratio", r.max_overlap_ratio},
+                           {"max_step_travel_ratio", r.max_step_travel},
+                           {"energy_balance", {{"pot_work", e.pot_work},
+                                               {"dissipation", e.dissipation},
+                                               {"kinetic_potential_change", e.energy_change},
+                                               {"residual", e.residual()},
+                                               {"relative_error", e.relative_error()}}}};
   const double stepping = r.stage_times.total() > 0 ? r.stage_times.total() : 1.0;
   return {
       {"units", {{"specific_impact_energy", "J/(kg s)"}, {"power", "W"}, {"energy", "J"}, {"time", "s"},
@@ -99,7 +109,7 @@ json summary_json(const mill::MillScene& scene, const mill::MillResult& r) {
       {"tensile_clamps", r.tensile_clamps},
       {"warnings", r.warnings},
       {"derived", scene_derived_json(scene)},
-      {"stability", stability_json(scene, mill::analyse_stability(scene))},
+      {"stability", stability},
       {"scene", scene_to_json(scene)},
       {"provenance", provenance_json(scene.run.threads, scene.run.seed)}};
 }

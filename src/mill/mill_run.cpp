@@ -8,6 +8,7 @@
 
 #include "mill/filling.h"
 #include "mill/pot_walls.h"
+#include "mill/stability.h"
 
 namespace millopt::mill {
 
@@ -28,6 +29,60 @@ double rms_speed(const dem::Particles& p) {
   double s = 0;
   for (std::size_t i = 0; i < p.size(); ++i) s += p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i] + p.vz[i] * p.vz[i];
   return std::sqrt(s / static_cast<double>(p.size()));
+}
+
+// Kinetic (translation and rotation) plus potential energy of the charge [J], gravity along -y.
+double mechanical_energy(const dem::Particles& p) {
+  double e = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const double v2 = p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i] + p.vz[i] * p.vz[i];
+    const double w2 = p.wx[i] * p.wx[i] + p.wy[i] * p.wy[i] + p.wz[i] * p.wz[i];
+    e += 0.5 * p.mass[i] * v2 + 0.5 * w2 / p.inv_inertia[i] + p.mass[i] * standard_gravity * p.y[i];
+  }
+  return e;
+}
+
+// The run-time bounds of stability.h, checked after each stretch of steps: a hard one stops the
+// run with a diagnosis, a soft one leaves a warning (once).
+template <class Engine>
+void check_monitors(const Engine& engine, const char* phase, MillResult& result, double step_travel) {
+  const auto fail = [&](std::uint32_t ball, const char* quantity, const std::string& cause, const char* fix) {
+    throw dem::NumericalFailure({engine.step_count(), engine.time(), ball, quantity, cause + " (" + phase + ")", fix});
+  };
+  const auto warn_once = [&](const std::string& text) {
+    if (std::find(result.warnings.begin(), result.warnings.end(), text) == result.warnings.end()) result.warnings.push_back(text);
+  };
+  const double overlap = engine.max_overlap_ratio();
+  if (overlap > stop_overlap_ratio)
+    fail(engine.max_overlap_ball(), "overlap",
+         "ball-ball overlap reached " + std::to_string(overlap * 100).substr(0, 5) + " % of the radius: the contact is too soft "
+         "for the impact speed, or the step too large", "raise the Young's modulus or reduce run.time_step (\"auto\")");
+  if (overlap > warn_overlap_ratio)
+    warn_once("ball-ball overlap reached more than " + std::to_string(static_cast<int>(warn_overlap_ratio * 100)) +
+              " % of the radius: the balls are soft for these impacts");
+  if (step_travel > stop_step_travel)
+    fail(0, "speed", "a ball moved " + std::to_string(step_travel).substr(0, 5) + " radii in one step: contacts can be stepped over",
+         "reduce run.time_step (\"auto\")");
+  if (step_travel > warn_step_travel)
+    warn_once("a ball moved more than " + std::to_string(warn_step_travel).substr(0, 4) + " radii in one step");
+}
+
+// The energy balance of one batch against its bounds. The floor (1 % of the charge's kinetic
+// energy at the shell speed plus its potential energy across the pot) keeps a nearly idle charge,
+// a centrifuging one, from failing on round-off.
+template <class Engine>
+void check_energy(const Engine& engine, const EnergyBalance& b, double energy_scale, MillResult& result) {
+  const double scale = std::max(std::abs(b.pot_work), std::abs(b.dissipation)) + 0.01 * energy_scale;
+  const double error = std::abs(b.residual()) / scale;
+  if (error > stop_energy_error)
+    throw dem::NumericalFailure({engine.step_count(), engine.time(), 0, "energy balance",
+                                 "the pot's work and the contacts' dissipation differ by " + std::to_string(error * 100).substr(0, 5) +
+                                     " % over one batch: the integration creates or loses energy",
+                                 "reduce run.time_step (\"auto\")"});
+  const std::string text = "the energy balance of a batch is off by more than " +
+                           std::to_string(static_cast<int>(warn_energy_error * 100)) + " %: the step resolves contacts coarsely";
+  if (error > warn_energy_error && std::find(result.warnings.begin(), result.warnings.end(), text) == result.warnings.end())
+    result.warnings.push_back(text);
 }
 
 template <class Law, bool HasFins, bool HasRocking>
@@ -65,6 +120,7 @@ MillResult run_specialised(const MillScene& scene, const SnapshotSink& snapshots
   for (int extra = 0; extra < 6 && rms_speed(p) > settled_speed; ++extra) engine.run(steps_for(0.5 * run.settle_time));
   result.settle_time = engine.time();
   result.settle_speed = rms_speed(p);
+  check_monitors(engine, "settling", result, engine.take_max_step_travel());
   if (result.settle_speed > settled_speed)
     result.warnings.push_back("charge not settled at spin-up: rms speed " + std::to_string(result.settle_speed) +
                               " m/s after " + std::to_string(result.settle_time) + " s");
@@ -96,8 +152,15 @@ MillResult run_specialised(const MillScene& scene, const SnapshotSink& snapshots
     }
   };
   run_with_snapshots(steps_for(run.warmup_revolutions * scene.revolution_period()));
+  check_monitors(engine, "warm-up", result, engine.take_max_step_travel());
   ledger.take();
   walls.take_power();
+  engine.take_dissipation();
+  double energy_before = mechanical_energy(p);
+  double charge_mass = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) charge_mass += p.mass[i];
+  const double shell_speed = spin * scene.pot.radius();
+  const double energy_scale = charge_mass * (0.5 * shell_speed * shell_speed + standard_gravity * scene.pot.diameter);
 
   // Sample: batches of one revolution, or for a rocking mill of one swing period, enough of
   // them (at least 2) to cover the requested revolutions.
@@ -112,14 +175,23 @@ MillResult run_specialised(const MillScene& scene, const SnapshotSink& snapshots
   for (int b = 0; b < batches; ++b) {
     run_with_snapshots(batch_steps);
     const ImpactTotals t = ledger.take();
-    const auto [tumbling, swing] = walls.take_power();
+    const PowerTally power = walls.take_power();
     const double duration = static_cast<double>(batch_steps) * dt;
     result.totals.add(t);
     const double per = 1.0 / (scene.powder_mass * duration);  // paper Eq. 10 per unit time
     const double e_normal = t.total_energy(ImpactSpeed::normal) * per, e_full = t.total_energy(ImpactSpeed::full) * per;
+    const double energy_after = mechanical_energy(p);
+    const EnergyBalance balance{(power.tumbling + power.swing) * dt, power.dissipated + engine.take_dissipation(),
+                                energy_after - energy_before};
+    energy_before = energy_after;
     result.batches.push_back({duration, run.impact_speed == ImpactSpeed::normal ? e_normal : e_full, e_normal, e_full,
-                              tumbling / static_cast<double>(batch_steps), swing / static_cast<double>(batch_steps),
-                              t.total_collisions()});
+                              power.tumbling / static_cast<double>(batch_steps),
+                              power.swing / static_cast<double>(batch_steps), t.total_collisions(), balance});
+    result.energy_balance.add(balance);
+    const double travel = engine.take_max_step_travel();
+    result.max_step_travel = std::max(result.max_step_travel, travel);
+    check_monitors(engine, "sampling", result, travel);
+    check_energy(engine, balance, energy_scale, result);
     result.sampled_time += duration;
   }
   result.stepping_wall_time = omp_get_wtime() - t_start;

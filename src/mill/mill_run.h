@@ -3,6 +3,8 @@
 // discard the warm-up, then sample batches (revolutions, or swing periods for a rocking mill)
 // and reduce them to the specific impact energy E_W (paper Eq. 10) and the power draw, each
 // with its standard error from batch means.
+#include <algorithm>
+#include <cmath>
 #include <functional>
 #include <string>
 #include <vector>
@@ -21,6 +23,26 @@ struct Snapshot {
 };
 using SnapshotSink = std::function<void(const Snapshot&)>;
 
+// Energy balance over a window: the pot's work on the charge equals the energy the contacts
+// dissipate plus the change of the charge's kinetic and potential energy. Each term is summed
+// independently: wall forces x wall velocity; the dashpots', slider's and clamp's losses
+// contact by contact (contact_law.h); the state. The residual is what the explicit integration
+// created or lost (a contact that starts part-way into a step, a step too large for a spring).
+// The elastic energy stored in the contacts at the window's ends is left out (of order 1e-6 of
+// the terms for mill scenes).
+struct EnergyBalance {
+  double pot_work = 0.0;       // [J]
+  double dissipation = 0.0;    // [J], > 0
+  double energy_change = 0.0;  // kinetic + potential, end minus start [J]
+  void add(const EnergyBalance& o) { pot_work += o.pot_work; dissipation += o.dissipation; energy_change += o.energy_change; }
+  double residual() const { return pot_work - dissipation - energy_change; }
+  // Residual relative to the larger of the pot's work and the dissipation (0 when both are 0).
+  double relative_error() const {
+    const double scale = std::max(std::abs(pot_work), std::abs(dissipation));
+    return scale > 0.0 ? std::abs(residual()) / scale : 0.0;
+  }
+};
+
 struct BatchRecord {
   double duration;                // [s]
   double specific_impact_energy;  // [J/(kg s)], with the scene's impact speed
@@ -29,6 +51,7 @@ struct BatchRecord {
   double power;                   // tumbling drive [W]
   double swing_power;             // rocking drive [W]
   long collisions;
+  EnergyBalance energy;
 };
 
 struct Estimate {
@@ -54,6 +77,8 @@ struct MillResult {
   dem::StageTimes stage_times;
   long neighbour_builds = 0;
   double max_overlap_ratio = 0.0;          // largest ball-ball overlap / radius
+  double max_step_travel = 0.0;            // largest distance a ball moved in one step / radius (sampled window)
+  EnergyBalance energy_balance;            // over the sampled window
   long tensile_clamps = 0;
   double contacts_per_ball = 0.0;          // at the end of the run
   std::vector<std::string> warnings;

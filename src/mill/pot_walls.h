@@ -20,10 +20,10 @@ namespace millopt::mill {
 using dem::ContactKind;
 using dem::SurfaceContact;
 
-struct PowerTally {
-  double tumbling = 0.0;  // sum over steps of F . v [W steps]
+struct alignas(64) PowerTally {  // per thread, on its own cache line
+  double tumbling = 0.0;  // sum over steps of F . v_wall [W steps]
   double swing = 0.0;
-  char pad[48];           // keep threads' tallies on separate cache lines
+  double dissipated = 0.0;  // by ball-wall and ball-fin contacts [J]
 };
 
 template <bool HasFins, bool HasRocking>
@@ -51,15 +51,16 @@ class PotWalls {
   }
   const PotPose& pose() const { return pose_; }
 
-  // Power tallies summed in thread order, then cleared. Returns {tumbling, swing} in W x steps.
-  std::pair<double, double> take_power() {
-    double a = 0, b = 0;
+  // Tallies summed in thread order, then cleared: power in W x steps, dissipation in J.
+  PowerTally take_power() {
+    PowerTally sum;
     for (auto& t : power_) {
-      a += t.tumbling;
-      b += t.swing;
-      t.tumbling = t.swing = 0.0;
+      sum.tumbling += t.tumbling;
+      sum.swing += t.swing;
+      sum.dissipated += t.dissipated;
+      t = PowerTally{};
     }
-    return {a, b};
+    return sum;
   }
 
   template <class Law, class Sink>
@@ -81,6 +82,7 @@ class PotWalls {
       force += f.force;
       torque += f.torque;
       power_[thread].tumbling += f.force.dot((pose_.spin_rate * pose_.axis).cross(w.point));
+      power_[thread].dissipated += f.dissipated;
       if constexpr (HasRocking) power_[thread].swing += f.force.dot((pose_.swing_rate * Vec3::UnitX()).cross(w.point));
     };
 

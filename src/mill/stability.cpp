@@ -60,7 +60,8 @@ StabilityReport analyse_stability(const MillScene& s) {
                          " us at the largest expected impact speed): contact forces are coarsely resolved; "
                          "\"auto\" would take " + std::to_string(r.auto_time_step * 1e6).substr(0, 5) + " us");
   const double overlap = std::max(r.ball_ball.peak_overlap_ratio, r.ball_wall.peak_overlap_ratio);
-  if (overlap > 0.05)
+  r.expected_overlap_ratio = overlap;
+  if (overlap > warn_overlap_ratio)
     r.warnings.push_back("the largest expected overlap is " + std::to_string(overlap * 100).substr(0, 5) +
                          " % of the ball radius: the balls are too soft for the impact speed");
   return r;

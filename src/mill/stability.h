@@ -24,6 +24,18 @@ inline constexpr double auto_stability_fraction = 0.5;
 inline constexpr double auto_steps_per_contact = 8.0;
 inline constexpr double auto_rayleigh_fraction = 0.2;
 inline constexpr double warn_steps_per_contact = 8.0;
+// Overlap relative to the ball radius: expected (before the run) above `warn` gives a warning,
+// above `refuse` a refusal; measured (during the run) above `warn` a warning, above `stop` stops it.
+inline constexpr double warn_overlap_ratio = 0.05;
+inline constexpr double refuse_overlap_ratio = 0.2;
+inline constexpr double stop_overlap_ratio = 0.3;
+// Distance a ball moves in one step relative to its radius: above these, contacts are resolved
+// in too few steps (warning) or can be stepped over (stop).
+inline constexpr double warn_step_travel = 0.05;
+inline constexpr double stop_step_travel = 0.5;
+// Energy balance residual relative to the pot's work (mill_run.h): warning, stop.
+inline constexpr double warn_energy_error = 0.1;
+inline constexpr double stop_energy_error = 0.5;
 
 struct ContactTimescale {
   double stiffness = 0;           // k [N/m]
@@ -43,7 +55,9 @@ struct StabilityReport {
   double auto_time_step = 0;        // [s]
   double time_step = 0;             // the scene's [s]
   double steps_per_contact = 0;
+  double expected_overlap_ratio = 0;  // the larger of ball-ball and ball-wall
   bool beyond_limit() const { return time_step > stability_limit; }
+  bool too_soft() const { return expected_overlap_ratio > refuse_overlap_ratio; }
   std::vector<std::string> warnings;
 };
 
