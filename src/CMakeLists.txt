@@ -9,6 +9,7 @@ target_link_libraries(millopt_dem PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX)
 
 add_library(millopt_mill
   mill/filling.cpp
+  mill/convergence.cpp
   mill/mill_run.cpp
   mill/stability.cpp)
 target_link_libraries(millopt_mill PUBLIC millopt_dem)
@@ -31,7 +32,8 @@ add_executable(millopt
   cli/simulate_command.cpp
   cli/calibrate_command.cpp
   cli/optimize_command.cpp
-  cli/dem_cache.cpp)
+  cli/dem_cache.cpp
+  cli/convergence_command.cpp)
 target_link_libraries(millopt PRIVATE millopt_io CLI11::CLI11)
 
 # Grinding kinetics: needs only E_W values, no DEM.

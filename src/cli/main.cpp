@@ -7,6 +7,7 @@
 #include "build_info.h"
 #include "cli/exit_codes.h"
 #include "cli/calibrate_command.h"
+#include "cli/convergence_command.h"
 #include "cli/optimize_command.h"
 #include "cli/simulate_command.h"
 
@@ -18,6 +19,7 @@ int main(int argc, char** argv) {
   millopt::cli::add_calibrate_command(app);
   millopt::cli::add_predict_command(app);
   millopt::cli::add_optimize_command(app);
+  millopt::cli::add_convergence_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::RuntimeError& e) {

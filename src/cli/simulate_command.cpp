@@ -45,9 +45,10 @@ int simulate(const SimulateOptions& o) {
               scene.speed_rpm, scene.speed_rpm / nc, nc, scene.pot.fins.present() ? ", fins" : "",
               scene.rocking ? ", rocking" : "");
   const mill::StabilityReport st = mill::analyse_stability(scene);
-  std::printf("time step %.3g s%s: stability limit %.3g s (dense bed; one contact %.3g s), contact %.3g s = %.1f steps, "
-              "Rayleigh time %.3g s, largest expected impact %.2f m/s\n",
-              scene.run.time_step, scene.run.time_step_auto ? " (auto)" : "", st.stability_limit, st.single_contact_limit,
+  std::printf("time step %.3g s%s: stability limit %.3g s (dense-bed normal %.3g s, spin mode %.3g s; one contact %.3g s), "
+              "contact %.3g s = %.1f steps, Rayleigh time %.3g s, largest expected impact %.2f m/s\n",
+              scene.run.time_step, scene.run.time_step_auto ? " (auto)" : "", st.stability_limit, st.normal_limit,
+              st.spin_limit, st.single_contact_limit,
               st.contact_duration, st.steps_per_contact, st.rayleigh_time, st.max_impact_speed);
   if (st.beyond_limit()) std::printf("warning: the time step exceeds the stability limit (--allow-unstable)\n");
   for (const auto& w : st.warnings) std::printf("warning: %s\n", w.c_str());

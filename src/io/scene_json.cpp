@@ -168,10 +168,10 @@ void apply_time_step_policy(const JsonNode& n, mill::MillScene& s, const SceneOp
   }
   if (st.beyond_limit() && !options.allow_unstable) {
     const auto where = n.find("run") ? n.at("run").find("time_step") : std::nullopt;
-    const std::string msg = "a time step at most the stability limit of this scene, " + std::to_string(st.stability_limit) +
-                            " s (dense bed, " + std::to_string(st.steps_per_contact).substr(0, 4) +
-                            " steps per contact at this step); suggested: \"auto\" = " + std::to_string(st.auto_time_step) +
-                            " s; or pass --allow-unstable";
+    char limits[256];
+    std::snprintf(limits, sizeof limits, "%.3g s (normal springs of a dense bed %.3g s, spin mode %.3g s; %.2g steps per contact at this step); suggested: \"auto\" = %.3g s",
+                  st.stability_limit, st.normal_limit, st.spin_limit, st.steps_per_contact, st.auto_time_step);
+    const std::string msg = std::string("a time step at most the stability limit of this scene, ") + limits + "; or pass --allow-unstable";
     if (where) where->fail(msg);
     throw InputError(n.file(), n.path() + "/run/time_step", "default time step " + std::to_string(s.run.time_step) +
                                                                 " s is too large: expected " + msg);

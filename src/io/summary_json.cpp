@@ -16,12 +16,15 @@ json provenance_json(int threads, std::uint32_t seed) {
 json stability_json(const mill::MillScene& scene, const mill::StabilityReport& r) {
   const auto contact = [](const mill::ContactTimescale& t) {
     return json{{"stiffness", t.stiffness}, {"frequency", t.frequency}, {"stability_limit", t.stability_limit},
-                {"contact_duration", t.contact_duration}, {"peak_overlap_ratio", t.peak_overlap_ratio}};
+                {"spin_limit", t.spin_limit}, {"contact_duration", t.contact_duration},
+                {"peak_overlap_ratio", t.peak_overlap_ratio}};
   };
   return {{"time_step", r.time_step},
           {"time_step_auto", scene.run.time_step_auto},
           {"auto_time_step", r.auto_time_step},
           {"stability_limit", r.stability_limit},
+          {"dense_bed_normal_limit", r.normal_limit},
+          {"spin_limit", r.spin_limit},
           {"single_contact_stability_limit", r.single_contact_limit},
           {"dense_bed_factor", mill::dense_bed_stability_factor},
           {"contact_duration", r.contact_duration},

@@ -12,9 +12,7 @@
 
 namespace millopt::mill {
 
-namespace {
-
-Estimate batch_mean(const std::vector<BatchRecord>& b, double BatchRecord::*field) {
+Estimate batch_mean(std::span<const BatchRecord> b, double BatchRecord::*field) {
   Estimate e;
   const double n = static_cast<double>(b.size());
   for (const auto& r : b) e.mean += r.*field / n;
@@ -24,6 +22,8 @@ Estimate batch_mean(const std::vector<BatchRecord>& b, double BatchRecord::*fiel
   e.stderr_ = std::sqrt(ss / (n - 1) / n);
   return e;
 }
+
+namespace {
 
 double rms_speed(const dem::Particles& p) {
   double s = 0;
@@ -172,8 +172,11 @@ MillResult run_specialised(const MillScene& scene, const SnapshotSink& snapshots
     batch_time = run.batch_revolutions * swing_period;
   }
   const long batch_steps = steps_for(batch_time);
+  result.presample_wall_time = omp_get_wtime() - t_start;
   for (int b = 0; b < batches; ++b) {
+    const double batch_start = omp_get_wtime();
     run_with_snapshots(batch_steps);
+    const double batch_wall = omp_get_wtime() - batch_start;
     const ImpactTotals t = ledger.take();
     const PowerTally power = walls.take_power();
     const double duration = static_cast<double>(batch_steps) * dt;
@@ -186,7 +189,7 @@ MillResult run_specialised(const MillScene& scene, const SnapshotSink& snapshots
     energy_before = energy_after;
     result.batches.push_back({duration, run.impact_speed == ImpactSpeed::normal ? e_normal : e_full, e_normal, e_full,
                               power.tumbling / static_cast<double>(batch_steps),
-                              power.swing / static_cast<double>(batch_steps), t.total_collisions(), balance});
+                              power.swing / static_cast<double>(batch_steps), t.total_collisions(), balance, batch_wall});
     result.energy_balance.add(balance);
     const double travel = engine.take_max_step_travel();
     result.max_step_travel = std::max(result.max_step_travel, travel);

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -52,6 +53,7 @@ struct BatchRecord {
   double swing_power;             // rocking drive [W]
   long collisions;
   EnergyBalance energy;
+  double wall_time;               // stepping wall time of this batch [s]
 };
 
 struct Estimate {
@@ -73,6 +75,7 @@ struct MillResult {
   double settle_time = 0.0;                // actually used [s]
   double settle_speed = 0.0;               // rms ball speed at spin-up [m/s]
   double stepping_wall_time = 0.0;         // [s]
+  double presample_wall_time = 0.0;        // settling, spin-up and warm-up [s]
   double particle_steps_per_second = 0.0;  // stepping only
   dem::StageTimes stage_times;
   long neighbour_builds = 0;
@@ -83,6 +86,9 @@ struct MillResult {
   double contacts_per_ball = 0.0;          // at the end of the run
   std::vector<std::string> warnings;
 };
+
+// Mean of one field over batches, with its standard error from batch means (0 for one batch).
+Estimate batch_mean(std::span<const BatchRecord> batches, double BatchRecord::*field);
 
 // Runs the scene (validated by the caller). Throws dem::NumericalFailure on a blow-up and
 // ChargeDoesNotFit (filling.h) when the balls cannot be placed.

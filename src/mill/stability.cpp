@@ -11,8 +11,10 @@ namespace millopt::mill {
 
 namespace {
 
+double damped_limit(double zeta, double frequency) { return 2.0 * (std::sqrt(1.0 + zeta * zeta) - zeta) / frequency; }
+
 ContactTimescale timescale(const dem::ContactParams& p, dem::ContactLaw law, double m_eff, double r_eff, double v,
-                           double radius) {
+                           double radius, int spin_sharing) {
   ContactTimescale t;
   const double K = p.hertz_coefficient * std::sqrt(r_eff);
   const double zeta = p.damping_ratio;
@@ -28,7 +30,12 @@ ContactTimescale timescale(const dem::ContactParams& p, dem::ContactLaw law, dou
     t.contact_duration = 2.9432 * delta / v;
     t.peak_overlap_ratio = delta / radius;
   }
-  t.stability_limit = 2.0 * (std::sqrt(1.0 + zeta * zeta) - zeta) / t.frequency;
+  t.stability_limit = damped_limit(zeta, t.frequency);
+  // Tangential stiffness (at the peak overlap for Hertz-Mindlin) on the shared spin mode.
+  const double delta = t.peak_overlap_ratio * radius;
+  const double kt = law == dem::ContactLaw::linear_voigt ? K * p.tangential_ratio : p.mindlin_coefficient * std::sqrt(r_eff * delta);
+  const double c = 1.0 + 2.5 * spin_sharing;
+  t.spin_limit = damped_limit(zeta * std::sqrt(c), std::sqrt(c * kt / m_eff));
   return t;
 }
 
@@ -42,16 +49,18 @@ StabilityReport analyse_stability(const MillScene& s) {
   r.max_impact_speed = shell + std::sqrt(2.0 * standard_gravity * s.pot.diameter);
   const auto bb = dem::make_contact_params(s.balls.material, s.balls.material, s.balls.friction, s.damping_ratio);
   const auto bw = dem::make_contact_params(s.balls.material, s.wall.material, s.wall.friction, s.damping_ratio);
-  r.ball_ball = timescale(bb, s.law, 0.5 * m, 0.5 * radius, r.max_impact_speed, radius);
-  r.ball_wall = timescale(bw, s.law, m, radius, r.max_impact_speed, radius);
+  r.ball_ball = timescale(bb, s.law, 0.5 * m, 0.5 * radius, r.max_impact_speed, radius, spin_sharing_ball_contacts);
+  r.ball_wall = timescale(bw, s.law, m, radius, r.max_impact_speed, radius, spin_sharing_wall_contacts);
   r.single_contact_limit = std::min(r.ball_ball.stability_limit, r.ball_wall.stability_limit);
-  r.stability_limit = dense_bed_stability_factor * r.single_contact_limit;
+  r.normal_limit = dense_bed_stability_factor * r.single_contact_limit;
+  r.spin_limit = std::min(r.ball_ball.spin_limit, r.ball_wall.spin_limit);
+  r.stability_limit = std::min(r.normal_limit, r.spin_limit);
   r.contact_duration = std::min(r.ball_ball.contact_duration, r.ball_wall.contact_duration);
   const double nu = s.balls.material.poisson_ratio;
   const double G = s.balls.material.youngs_modulus / (2.0 * (1.0 + nu));
   r.rayleigh_time = std::numbers::pi * radius * std::sqrt(s.balls.density / G) / (0.1631 * nu + 0.8766);
-  r.auto_time_step = std::min({auto_stability_fraction * r.stability_limit, r.contact_duration / auto_steps_per_contact,
-                               auto_rayleigh_fraction * r.rayleigh_time});
+  r.auto_time_step = std::min({auto_stability_fraction * r.normal_limit, auto_spin_fraction * r.spin_limit,
+                               r.contact_duration / auto_steps_per_contact, auto_rayleigh_fraction * r.rayleigh_time});
   r.time_step = s.run.time_step;
   r.steps_per_contact = r.contact_duration / r.time_step;
   if (r.steps_per_contact < warn_steps_per_contact)

@@ -10,8 +10,17 @@
 //                    single-contact limit; the bed limit used here is 0.7 of it.
 //   contact time     at the largest expected impact speed, the shell speed plus free fall across
 //                    the pot: linear law until the force returns to zero, Hertz law undamped.
+//   spin limit       the tangential springs and dashpots of several contacts act on one ball's
+//                    spin: a tangential force F moves the contact point by (1/m* + r^2/I) F =
+//                    3.5 F / m* per contact, and n contacts sharing the spin make that 1 + 2.5 n.
+//                    The mode of mass m* / (1 + 2.5 n) with the contacts' k_t and eta_t is damped
+//                    beyond critical (zeta sqrt(1 + 2.5 n)), and its explicit limit is the tightest:
+//                    n = 3 for a ball wedged against two walls and a neighbour (shell and end
+//                    plate, or a fin), n = 2 for ball-ball. Measured on a 60-ball lab pot with
+//                    10 mm Table 1 balls: limit 1.83 us; energy-pumping events at 1.95 and 2.14 us
+//                    (E_W 4x too large), none at 1.7 us.
 //   Rayleigh time    pi r sqrt(rho / G) / (0.1631 nu + 0.8766), the shear-wave time of a ball.
-//   "auto"           min(0.5 x bed limit, contact time / 8, 0.2 x Rayleigh time).
+//   "auto"           min(0.5 x bed limit, 0.8 x spin limit, contact time / 8, 0.2 x Rayleigh time).
 #include <string>
 #include <vector>
 
@@ -21,6 +30,9 @@ namespace millopt::mill {
 
 inline constexpr double dense_bed_stability_factor = 0.7;
 inline constexpr double auto_stability_fraction = 0.5;
+inline constexpr double auto_spin_fraction = 0.8;
+inline constexpr int spin_sharing_wall_contacts = 3;
+inline constexpr int spin_sharing_ball_contacts = 2;
 inline constexpr double auto_steps_per_contact = 8.0;
 inline constexpr double auto_rayleigh_fraction = 0.2;
 inline constexpr double warn_steps_per_contact = 8.0;
@@ -41,6 +53,7 @@ struct ContactTimescale {
   double stiffness = 0;           // k [N/m]
   double frequency = 0;           // w = sqrt(k/m*) [rad/s]
   double stability_limit = 0;     // single contact [s]
+  double spin_limit = 0;          // the spin mode of several contacts on one ball [s]
   double contact_duration = 0;    // [s]
   double peak_overlap_ratio = 0;  // at the largest expected impact speed, overlap / radius
 };
@@ -49,7 +62,9 @@ struct StabilityReport {
   double max_impact_speed = 0;   // [m/s]
   ContactTimescale ball_ball, ball_wall;
   double single_contact_limit = 0;  // the smaller of the two [s]
-  double stability_limit = 0;       // dense-bed limit [s]
+  double normal_limit = 0;          // dense-bed limit of the normal springs [s]
+  double spin_limit = 0;            // the smaller of the two contacts' [s]
+  double stability_limit = 0;       // the smaller of the dense-bed and the spin limit [s]
   double contact_duration = 0;      // the shorter of the two [s]
   double rayleigh_time = 0;         // [s]
   double auto_time_step = 0;        // [s]

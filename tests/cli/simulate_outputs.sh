@@ -11,7 +11,7 @@ cat > "$work/tiny.json" <<'JSON'
  "balls": {"diameter": 0.008, "count": 30, "youngs_modulus": 5e7},
  "wall": {"youngs_modulus": 5e7},
  "powder": {"mass": 0.05},
- "run": {"time_step": 8e-6, "settle_time": 0.05, "warmup_revolutions": 0.2, "sample_revolutions": 2},
+ "run": {"time_step": "auto", "settle_time": 0.05, "warmup_revolutions": 0.2, "sample_revolutions": 2},
  "output": {"snapshot_times": [0.1, 0.3]}}
 JSON
 "$millopt" simulate "$work/tiny.json" --out "$work/out" > "$work/log" 2>&1
@@ -30,7 +30,7 @@ check "PVD indexes both" '[[ $(grep -c "<DataSet" "$work/out/snapshots/snapshots
 check "no temporary files left" '[[ -z $(find "$work/out" -name "*.tmp.*") ]]'
 
 # Far too stiff for the step: the run must stop with exit 3 and a diagnosis, never a NaN.
-sed -e 's/"youngs_modulus": 5e7}/"youngs_modulus": 1e13}/' -e 's/"time_step": 8e-6/"time_step": 1e-3/' \
+sed -e 's/"youngs_modulus": 5e7}/"youngs_modulus": 1e13}/' -e 's/"time_step": "auto"/"time_step": 1e-3/' \
     -e 's/, "output": {"snapshot_times": \[0.1, 0.3\]}//' "$work/tiny.json" > "$work/stiff.json"
 "$millopt" simulate "$work/stiff.json" --out "$work/refused" > "$work/log2" 2>&1
 rc=$?

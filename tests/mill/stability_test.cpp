@@ -1,9 +1,11 @@
 // Time scales of a scene against closed forms, and the stability limit against the DEM itself.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "dem/scenes.h"
+#include "mill/mill_run.h"
 #include "mill/stability.h"
 #include "scenes.h"
 
@@ -39,7 +41,41 @@ TEST(Stability, PaperTable1FiguresMatchClosedForms) {
   EXPECT_NEAR(r.rayleigh_time, M_PI * 0.0075 * std::sqrt(3452 / (3.5e8 / 2.46)) / (0.1631 * 0.23 + 0.8766), 1e-9);
   // Shell speed plus free fall across the pot.
   EXPECT_NEAR(r.max_impact_speed, rpm_to_rad_per_s(0.8 * 72.11) * 0.172 + std::sqrt(2 * standard_gravity * 0.344), 0.01);
-  EXPECT_NEAR(r.auto_time_step, std::min(0.5 * 0.7 * r.single_contact_limit, r.contact_duration / 8), 1e-12);
+  // Spin mode of a ball against shell and end plate plus a neighbour (3 contacts share its spin):
+  // mass m / 8.5 on k_t = K_w / (2 (1 + nu)), damping ratio sqrt(8.5).
+  const double m = 2 * m_eff, K_w = 4.0 / 3 * 3.5e8 / (2 * (1 - 0.23 * 0.23)) * std::sqrt(0.0075);
+  const double w_spin = std::sqrt(8.5 * K_w / 2.46 / m), z_spin = std::sqrt(8.5);
+  EXPECT_NEAR(r.ball_wall.spin_limit, 2 * (std::sqrt(1 + z_spin * z_spin) - z_spin) / w_spin, 1e-3 * r.ball_wall.spin_limit);
+  EXPECT_NEAR(r.spin_limit, 3.03e-6, 0.02e-6);
+  EXPECT_NEAR(r.stability_limit, r.spin_limit, 1e-15) << "the spin mode is the tightest limit for Table 1";
+  EXPECT_NEAR(r.auto_time_step, std::min({0.5 * 0.7 * r.single_contact_limit, 0.8 * r.spin_limit, r.contact_duration / 8}),
+              1e-12);
+}
+
+// The spin limit is a measurement too: a small fin pot of 60 balls of 10 mm, whose balls wedge
+// against shell, end plates and fins, pumps energy (E_W 4x too large) 20 % beyond the limit; the
+// energy balance catches it. At "auto" the balance closes.
+MillScene corner_pot(double time_step_factor) {
+  MillScene s;
+  s.pot = {0.12, 0.04, {3, 0.008, 0.006}};
+  s.speed_rpm = 0.8 * critical_speed_rpm(0.12);
+  s.balls.diameter = 0.010;
+  s.balls.count = 60;
+  s.powder_mass = 0.05;
+  s.run.settle_time = 0.2;
+  s.run.warmup_revolutions = 1;
+  s.run.sample_revolutions = 5;
+  s.run.time_step = 1e-6;
+  const StabilityReport r = analyse_stability(s);
+  s.run.time_step = time_step_factor > 0 ? time_step_factor * r.spin_limit : r.auto_time_step;
+  return s;
+}
+
+TEST(Stability, SpinLimitHoldsInTheDem) {
+  EXPECT_THROW(run_mill(corner_pot(1.2)), dem::NumericalFailure) << "20 % beyond the spin limit";
+  const MillResult ok = run_mill(corner_pot(0.0));
+  for (const auto& b : ok.batches) EXPECT_LT(b.energy.relative_error(), warn_energy_error);
+  EXPECT_LT(ok.max_overlap_ratio, 0.01);
 }
 
 TEST(Stability, SteelBallsNeedMuchSmallerSteps) {

@@ -1,0 +1,187 @@
+#include "cli/convergence_command.h"
+
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <sstream>
+
+#include "build_info.h"
+#include "cli/exit_codes.h"
+#include "dem/numerical_failure.h"
+#include "io/atomic_file.h"
+#include "io/input_error.h"
+#include "io/plot.h"
+#include "io/scene_json.h"
+#include "io/summary_json.h"
+#include "mill/convergence.h"
+#include "mill/filling.h"
+#include "mill/stability.h"
+
+namespace millopt::cli {
+
+namespace {
+
+struct ConvergenceOptions {
+  std::string scene_file;
+  std::string out_dir;
+  int threads = 0;
+};
+
+constexpr double target_errors[] = {0.01, 0.02, 0.05, 0.1};
+
+std::string csv(const std::vector<mill::Rung>& rungs) {
+  std::ostringstream o;
+  o.precision(10);
+  o << "axis,time_step_s,time_step_factor,warmup_revolutions,sample_revolutions,specific_impact_energy_J_per_kg_s,"
+       "specific_impact_energy_stderr,power_W,power_stderr,wall_time_s,energy_deviation,power_deviation,"
+       "energy_relative_error,power_relative_error,reference\n";
+  for (const auto& g : rungs)
+    o << g.axis << ',' << g.time_step << ',' << g.time_step_factor << ',' << g.warmup_revolutions << ','
+      << g.sample_revolutions << ',' << g.specific_impact_energy.mean << ',' << g.specific_impact_energy.stderr_ << ','
+      << g.power.mean << ',' << g.power.stderr_ << ',' << g.wall_time << ',' << g.energy_deviation << ','
+      << g.power_deviation << ',' << g.energy_relative_error << ',' << g.power_relative_error << ','
+      << (g.reference ? 1 : 0) << '\n';
+  return o.str();
+}
+
+std::string markdown(const std::string& scene_file, const mill::MillScene& scene, const std::vector<mill::Rung>& rungs,
+                     bool complete, bool plotted) {
+  std::ostringstream o;
+  char line[512];
+  o << "# Error against run time: " << scene_file << "\n\n";
+  if (!complete) o << "**Partial: the time-step runs have not finished.**\n\n";
+  std::snprintf(line, sizeof line, "%d balls, %.1f rpm, %d thread(s); millopt %s (%s).\n\n", scene.balls.count,
+                scene.speed_rpm, scene.run.threads, build_info::version, build_info::git_describe);
+  o << line;
+  o << "Deviation: from the reference rung of the same axis (sampling: 2 warm-up + 8 sampled revolutions at the auto "
+       "step; time step: auto/4). Relative error: the larger of |deviation| and the standard error, over the "
+       "reference value. One sampled revolution has no standard error. Wall time: stepping only, settling included; "
+       "sampling rungs are cut from one run and cost the settling plus the revolutions they use.\n\n";
+  o << (plotted ? "![error against wall time](error_vs_wall_time.png)\n\n" : "*(gnuplot not available: plot omitted)*\n\n");
+  o << "| axis | dt [us] | warm-up | samples | E_W [J/(kg s)] | dev. | power [W] | dev. | rel. error E_W | rel. error power | wall [s] |\n"
+       "|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const auto& g : rungs) {
+    std::snprintf(line, sizeof line, "| %s%s | %.3g | %d | %d | %.4g +- %.2g | %+.3g | %.4g +- %.2g | %+.3g | %.2f %% | %.2f %% | %.0f |\n",
+                  g.axis.c_str(), g.reference ? " (ref.)" : "", g.time_step * 1e6, g.warmup_revolutions,
+                  g.sample_revolutions, g.specific_impact_energy.mean, g.specific_impact_energy.stderr_, g.energy_deviation,
+                  g.power.mean, g.power.stderr_, g.power_deviation, 100 * g.energy_relative_error,
+                  100 * g.power_relative_error, g.wall_time);
+    o << line;
+  }
+  if (complete) {
+    o << "\n## Cheapest fidelity by target error (`run.target_relative_error`)\n\n"
+         "| target | dt factor | warm-up | samples | predicted error | predicted wall [s] |\n|---|---|---|---|---|---|\n";
+    for (double t : target_errors) {
+      const auto f = mill::cheapest_meeting(rungs, t);
+      if (!f) {
+        std::snprintf(line, sizeof line, "| %.0f %% | none of the rungs meets it | | | | |\n", 100 * t);
+      } else {
+        std::snprintf(line, sizeof line, "| %.0f %% | %.3g | %d | %d | %.2f %% | %.0f |\n", 100 * t, f->time_step_factor,
+                      f->warmup_revolutions, f->sample_revolutions, 100 * f->relative_error, f->wall_time);
+      }
+      o << line;
+    }
+  }
+  o << "\nPeriodic axial slices and single precision are not implemented; the ladder has no rungs for them.\n";
+  return o.str();
+}
+
+nlohmann::json rungs_json(const std::vector<mill::Rung>& rungs) {
+  nlohmann::json a = nlohmann::json::array();
+  for (const auto& g : rungs)
+    a.push_back({{"axis", g.axis}, {"time_step", g.time_step}, {"time_step_factor", g.time_step_factor},
+                 {"warmup_revolutions", g.warmup_revolutions}, {"sample_revolutions", g.sample_revolutions},
+                 {"specific_impact_energy", g.specific_impact_energy.mean},
+                 {"specific_impact_energy_stderr", g.specific_impact_energy.stderr_}, {"power", g.power.mean},
+                 {"power_stderr", g.power.stderr_}, {"wall_time", g.wall_time}, {"energy_deviation", g.energy_deviation},
+                 {"power_deviation", g.power_deviation}, {"energy_relative_error", g.energy_relative_error},
+                 {"power_relative_error", g.power_relative_error}, {"reference", g.reference}});
+  return a;
+}
+
+bool plot(const std::vector<mill::Rung>& rungs, const std::string& png) {
+  io::PlotSpec spec{"Error of E_W and power against wall time (one scene)", "wall time [s]",
+                    "relative error (max of |deviation| and standard error) [-]", true, true, {}};
+  io::Series ew{"E_W, sampling axis", {}, {}, {}, false}, pw{"power, sampling axis", {}, {}, {}, false};
+  io::Series ew_dt{"E_W, time-step axis", {}, {}, {}, false}, pw_dt{"power, time-step axis", {}, {}, {}, false};
+  for (const auto& g : rungs) {
+    if (g.reference || g.sample_revolutions < 2) continue;
+    const bool sampling = g.axis == "sampling";
+    (sampling ? ew : ew_dt).x.push_back(g.wall_time);
+    (sampling ? ew : ew_dt).y.push_back(std::max(g.energy_relative_error, 1e-4));
+    (sampling ? pw : pw_dt).x.push_back(g.wall_time);
+    (sampling ? pw : pw_dt).y.push_back(std::max(g.power_relative_error, 1e-4));
+  }
+  for (auto* s : {&ew, &pw, &ew_dt, &pw_dt})
+    if (!s->x.empty()) spec.series.push_back(*s);
+  return io::plot_png(spec, png);
+}
+
+void write_outputs(const ConvergenceOptions& o, const mill::MillScene& scene, const std::vector<mill::Rung>& rungs,
+                   bool complete) {
+  const bool plotted = plot(rungs, o.out_dir + "/error_vs_wall_time.png");
+  nlohmann::json choices = nlohmann::json::array();
+  for (double t : target_errors) {
+    const auto f = mill::cheapest_meeting(rungs, t);
+    if (complete && f)
+      choices.push_back({{"target_relative_error", t}, {"time_step_factor", f->time_step_factor},
+                         {"warmup_revolutions", f->warmup_revolutions}, {"sample_revolutions", f->sample_revolutions},
+                         {"relative_error", f->relative_error}, {"wall_time", f->wall_time}});
+  }
+  io::write_file_atomically(o.out_dir + "/convergence.csv", csv(rungs));
+  io::write_file_atomically(o.out_dir + "/convergence.md", markdown(o.scene_file, scene, rungs, complete, plotted));
+  io::write_file_atomically(
+      o.out_dir + "/convergence.json",
+      nlohmann::json{{"complete", complete}, {"rungs", rungs_json(rungs)}, {"fidelity_by_target", choices},
+                     {"scene", io::scene_to_json(scene)}, {"provenance", io::provenance_json(scene.run.threads, scene.run.seed)}}
+              .dump(2) + "\n");
+}
+
+int convergence(ConvergenceOptions o) {
+  mill::MillScene scene;
+  try {
+    scene = io::load_scene_file(o.scene_file, {});
+  } catch (const io::InputError& e) {
+    std::cerr << "millopt convergence: invalid scene: " << e.what() << '\n';
+    return exit_invalid_input;
+  }
+  if (o.threads > 0) scene.run.threads = o.threads;
+  if (o.out_dir.empty()) o.out_dir = "results/runs/" + std::filesystem::path(o.scene_file).stem().string() + "-convergence";
+  const double auto_dt = mill::analyse_stability(scene).auto_time_step;
+  io::prepare_output_directory(o.out_dir);
+  try {
+    std::printf("millopt convergence %s: auto step %.3g s; sampling run (10 revolutions) ...\n", o.scene_file.c_str(), auto_dt);
+    std::fflush(stdout);
+    const mill::MillResult sampling = mill::run_mill(mill::sampling_run_scene(scene, auto_dt));
+    std::vector<std::pair<double, mill::MillResult>> step_runs;
+    write_outputs(o, scene, mill::ladder(sampling, auto_dt, step_runs), false);
+    for (double f : {0.5, 0.25}) {
+      std::printf("time-step run at %.3g s ...\n", f * auto_dt);
+      std::fflush(stdout);
+      step_runs.emplace_back(f * auto_dt, mill::run_mill(mill::time_step_run_scene(scene, f * auto_dt)));
+      write_outputs(o, scene, mill::ladder(sampling, auto_dt, step_runs), step_runs.size() == 2);
+    }
+  } catch (const mill::ChargeDoesNotFit& e) {
+    std::cerr << "millopt convergence: invalid scene: " << o.scene_file << ": /balls: " << e.what() << '\n';
+    return exit_invalid_input;
+  } catch (const dem::NumericalFailure& e) {
+    std::cerr << "millopt convergence: " << e.what() << '\n';
+    return exit_numerical_failure;
+  }
+  std::printf("wrote %s/convergence.{csv,md,json}\n", o.out_dir.c_str());
+  return exit_ok;
+}
+
+}  // namespace
+
+void add_convergence_command(CLI::App& app) {
+  auto o = std::make_shared<ConvergenceOptions>();
+  CLI::App* cmd = app.add_subcommand("convergence", "Error of E_W and power against run time over a ladder of fidelities");
+  cmd->add_option("scene", o->scene_file, "Scene file (JSON), as for simulate")->required();
+  cmd->add_option("--out", o->out_dir, "Output directory (default results/runs/<scene name>-convergence)");
+  cmd->add_option("--threads", o->threads, "Threads (overrides run.threads)")->check(CLI::Range(1, 256));
+  cmd->callback([o] { throw CLI::RuntimeError(convergence(*o)); });
+}
+
+}  // namespace millopt::cli

@@ -1,0 +1,98 @@
+#include "mill/convergence.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace millopt::mill {
+
+namespace {
+
+constexpr int sampling_batches = 2 + 8;  // the largest warm-up plus the most samples
+
+Rung cut(const MillResult& r, int warmup, int samples, double dt, double factor, const char* axis) {
+  Rung g;
+  g.axis = axis;
+  g.time_step = dt;
+  g.time_step_factor = factor;
+  g.warmup_revolutions = warmup;
+  g.sample_revolutions = samples;
+  const std::span<const BatchRecord> used(r.batches.data() + warmup, static_cast<std::size_t>(samples));
+  g.specific_impact_energy = batch_mean(used, &BatchRecord::specific_impact_energy);
+  g.power = batch_mean(used, &BatchRecord::power);
+  g.wall_time = r.presample_wall_time;
+  for (int b = 0; b < warmup + samples; ++b) g.wall_time += r.batches[b].wall_time;
+  return g;
+}
+
+void deviations(std::vector<Rung>& rungs, const Rung& ref) {
+  for (Rung& g : rungs) {
+    g.energy_deviation = g.specific_impact_energy.mean - ref.specific_impact_energy.mean;
+    g.power_deviation = g.power.mean - ref.power.mean;
+    const auto rel = [](double dev, double se, double value) {
+      return value != 0.0 ? std::max(std::abs(dev), se) / std::abs(value) : (dev == 0.0 && se == 0.0 ? 0.0 : INFINITY);
+    };
+    g.energy_relative_error = rel(g.energy_deviation, g.specific_impact_energy.stderr_, ref.specific_impact_energy.mean);
+    g.power_relative_error = rel(g.power_deviation, g.power.stderr_, ref.power.mean);
+  }
+}
+
+}  // namespace
+
+double Rung::relative_error() const { return std::max(energy_relative_error, power_relative_error); }
+
+MillScene sampling_run_scene(MillScene s, double auto_time_step) {
+  s.run.time_step = auto_time_step;
+  s.run.time_step_auto = true;
+  s.run.warmup_revolutions = 0;
+  s.run.sample_revolutions = sampling_batches;
+  s.run.batch_revolutions = 1.0;
+  s.snapshot_times.clear();
+  return s;
+}
+
+MillScene time_step_run_scene(MillScene s, double time_step) {
+  s.run.time_step = time_step;
+  s.run.time_step_auto = false;
+  s.run.warmup_revolutions = 1;
+  s.run.sample_revolutions = 2;
+  s.run.batch_revolutions = 1.0;
+  s.snapshot_times.clear();
+  return s;
+}
+
+std::vector<Rung> ladder(const MillResult& sampling, double auto_dt,
+                         const std::vector<std::pair<double, MillResult>>& time_step_runs) {
+  std::vector<Rung> sampled;
+  for (int w : ladder_warmups)
+    for (int n : ladder_samples) sampled.push_back(cut(sampling, w, n, auto_dt, 1.0, "sampling"));
+  Rung ref = sampled.back();  // 2 warm-up, 8 samples
+  sampled.back().reference = true;
+  deviations(sampled, ref);
+
+  std::vector<Rung> steps{cut(sampling, 1, 2, auto_dt, 1.0, "time_step")};
+  for (const auto& [dt, r] : time_step_runs) steps.push_back(cut(r, 1, 2, dt, dt / auto_dt, "time_step"));
+  const auto finest = std::min_element(steps.begin(), steps.end(),
+                                       [](const Rung& a, const Rung& b) { return a.time_step < b.time_step; });
+  finest->reference = true;
+  deviations(steps, *finest);
+  sampled.insert(sampled.end(), steps.begin(), steps.end());
+  return sampled;
+}
+
+std::optional<Fidelity> cheapest_meeting(const std::vector<Rung>& rungs, double target) {
+  std::optional<Fidelity> best;
+  for (const Rung& dt : rungs) {
+    if (dt.axis != "time_step") continue;
+    const double e_dt = dt.reference ? 0.0 : std::max(std::abs(dt.energy_deviation) / std::abs(dt.specific_impact_energy.mean - dt.energy_deviation),
+                                                      std::abs(dt.power_deviation) / std::abs(dt.power.mean - dt.power_deviation));
+    for (const Rung& s : rungs) {
+      if (s.axis != "sampling" || s.sample_revolutions < 2) continue;
+      const Fidelity f{dt.time_step_factor, s.warmup_revolutions, s.sample_revolutions,
+                       std::hypot(s.relative_error(), e_dt), s.wall_time / dt.time_step_factor};
+      if (f.relative_error <= target && (!best || f.wall_time < best->wall_time)) best = f;
+    }
+  }
+  return best;
+}
+
+}  // namespace millopt::mill

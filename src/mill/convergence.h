@@ -1,0 +1,62 @@
+#pragma once
+// Error against run time: a ladder of fidelities for one scene, each rung a choice of time step,
+// warm-up and sampled revolutions, with E_W and power, their standard errors, their deviation
+// from the most refined rung on the same axis, and the wall time the rung costs.
+//
+// Three runs make the ladder. The sampling run (auto step, no warm-up, 2 + 8 revolutions
+// recorded batch by batch) gives every (warm-up 0/1/2, samples 1/2/4/8) rung: each is the mean
+// of its batches, and costs the settling plus the wall time of the batches it uses. Two more runs
+// at auto/2 and auto/4 (1 warm-up, 2 samples) give the time-step axis, whose reference is auto/4.
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "mill/mill_run.h"
+#include "mill/mill_scene.h"
+
+namespace millopt::mill {
+
+struct Rung {
+  std::string axis;            // "sampling" or "time_step"
+  double time_step = 0;        // [s]
+  double time_step_factor = 1; // of the scene's "auto" step
+  int warmup_revolutions = 0;
+  int sample_revolutions = 0;
+  Estimate specific_impact_energy;  // stderr 0 with one batch: not estimable
+  Estimate power;
+  double wall_time = 0;        // [s], stepping
+  double energy_deviation = 0; // E_W minus the axis reference [J/(kg s)]
+  double power_deviation = 0;  // [W]
+  bool reference = false;
+  // The larger of |deviation| and the standard error, relative to the reference, for E_W and power.
+  double relative_error() const;
+  double energy_relative_error = 0, power_relative_error = 0;
+};
+
+inline constexpr int ladder_warmups[] = {0, 1, 2};
+inline constexpr int ladder_samples[] = {1, 2, 4, 8};
+inline constexpr double ladder_time_step_factors[] = {1.0, 0.5, 0.25};
+
+// The scene of the sampling run and of a time-step run.
+MillScene sampling_run_scene(MillScene scene, double auto_time_step);
+MillScene time_step_run_scene(MillScene scene, double time_step);
+
+// Rungs cut from the sampling run, and the time-step rungs (the auto one cut from the sampling
+// run with 1 warm-up and 2 samples), with deviations filled in.
+std::vector<Rung> ladder(const MillResult& sampling, double auto_time_step,
+                         const std::vector<std::pair<double, MillResult>>& time_step_runs);
+
+// A fidelity picked by target error: the time-step factor from the time-step axis and the
+// warm-up and samples from the sampling axis, their relative errors combined in quadrature, the
+// cost the sampling rung's wall time over the factor. Rungs with one sample (no standard error)
+// are not chosen.
+struct Fidelity {
+  double time_step_factor = 1;
+  int warmup_revolutions = 0, sample_revolutions = 0;
+  double relative_error = 0;  // predicted, E_W and power
+  double wall_time = 0;       // predicted [s]
+};
+// The cheapest fidelity whose predicted relative error is at most `target`; nullopt when none is.
+std::optional<Fidelity> cheapest_meeting(const std::vector<Rung>& rungs, double target);
+
+}  // namespace millopt::mill

@@ -1,0 +1,73 @@
+// The fidelity ladder cut from batch records: rung means and errors, deviations from the axis
+// references, and the cheapest fidelity for a target error.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "mill/convergence.h"
+
+namespace millopt::mill {
+namespace {
+
+// Batches whose E_W decays from a spin-up transient towards 10, with power 100 W and +-1 noise.
+MillResult synthetic_run(int batches, double offset, double batch_wall_time) {
+  MillResult r;
+  r.presample_wall_time = 5.0;
+  for (int b = 0; b < batches; ++b) {
+    BatchRecord rec{};
+    rec.specific_impact_energy = 10.0 + offset + 4.0 * std::exp(-2.0 * b) + (b % 2 ? 0.1 : -0.1);
+    rec.power = 100.0 + offset + (b % 2 ? 1.0 : -1.0);
+    rec.wall_time = batch_wall_time;
+    r.batches.push_back(rec);
+  }
+  return r;
+}
+
+TEST(Convergence, RungsAreCutFromTheBatches) {
+  const MillResult sampling = synthetic_run(10, 0.0, 2.0);
+  const std::vector<std::pair<double, MillResult>> steps{{0.5e-6, synthetic_run(3, 0.2, 4.0)},
+                                                         {0.25e-6, synthetic_run(3, 0.0, 8.0)}};
+  const auto rungs = ladder(sampling, 1e-6, steps);
+  ASSERT_EQ(rungs.size(), 12u + 3u);
+  // warm-up 2, 8 samples: the reference of the sampling axis.
+  const Rung& ref = rungs[11];
+  EXPECT_TRUE(ref.reference);
+  EXPECT_EQ(ref.warmup_revolutions, 2);
+  EXPECT_EQ(ref.sample_revolutions, 8);
+  double mean = 0;
+  for (int b = 2; b < 10; ++b) mean += sampling.batches[b].specific_impact_energy / 8;
+  EXPECT_NEAR(ref.specific_impact_energy.mean, mean, 1e-12);
+  EXPECT_NEAR(ref.wall_time, 5.0 + 10 * 2.0, 1e-12);
+  // No warm-up, one sample: the transient shows as a deviation; no standard error.
+  const Rung& first = rungs[0];
+  EXPECT_EQ(first.sample_revolutions, 1);
+  EXPECT_EQ(first.specific_impact_energy.stderr_, 0.0);
+  EXPECT_NEAR(first.energy_deviation, sampling.batches[0].specific_impact_energy - mean, 1e-12);
+  EXPECT_NEAR(first.wall_time, 5.0 + 2.0, 1e-12);
+  // Time-step axis: auto/4 is the reference, auto/2 deviates by the offset.
+  EXPECT_TRUE(rungs[14].reference);
+  EXPECT_NEAR(rungs[13].power_deviation, 0.2, 1e-9);
+  EXPECT_NEAR(rungs[13].power_relative_error, std::max(0.2, rungs[13].power.stderr_) / rungs[14].power.mean, 1e-12);
+}
+
+TEST(Convergence, CheapestFidelityMeetsTheTarget) {
+  const MillResult sampling = synthetic_run(10, 0.0, 2.0);
+  const std::vector<std::pair<double, MillResult>> steps{{0.5e-6, synthetic_run(3, 0.0, 4.0)},
+                                                         {0.25e-6, synthetic_run(3, 0.0, 8.0)}};
+  const auto rungs = ladder(sampling, 1e-6, steps);
+  const auto loose = cheapest_meeting(rungs, 0.5);
+  ASSERT_TRUE(loose.has_value());
+  EXPECT_LE(loose->relative_error, 0.5);
+  // The cheapest of all: no warm-up, 2 samples, the full auto step.
+  EXPECT_EQ(loose->warmup_revolutions, 0);
+  EXPECT_EQ(loose->sample_revolutions, 2);
+  EXPECT_EQ(loose->time_step_factor, 1.0);
+  const auto tight = cheapest_meeting(rungs, 0.01);
+  ASSERT_TRUE(tight.has_value());
+  EXPECT_LE(tight->relative_error, 0.01);
+  EXPECT_GT(tight->wall_time, loose->wall_time);
+  EXPECT_FALSE(cheapest_meeting(rungs, 1e-6).has_value()) << "the noise bounds what any rung can meet";
+}
+
+}  // namespace
+}  // namespace millopt::mill
