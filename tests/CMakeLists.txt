@@ -48,3 +48,5 @@ millopt_add_test(optimizer_test LABELS optimizer
 add_test(NAME cli.optimize_resume
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/optimize_resume.sh $<TARGET_FILE:millopt> ${CMAKE_CURRENT_SOURCE_DIR}/inputs/study-tiny.json)
 set_tests_properties(cli.optimize_resume PROPERTIES LABELS "cli" TIMEOUT 900)
+add_test(NAME cli.convergence COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/convergence.sh $<TARGET_FILE:millopt>)
+set_tests_properties(cli.convergence PROPERTIES LABELS "cli")
