@@ -40,7 +40,7 @@ add_test(NAME cli.calibrate_predict
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/calibrate_predict.sh $<TARGET_FILE:millopt> ${CMAKE_CURRENT_SOURCE_DIR}/inputs/calibration-tiny.json)
 set_tests_properties(cli.calibrate_predict PROPERTIES LABELS "cli")
 millopt_add_test(stability_test LABELS stability
-  SOURCES mill/stability_test.cpp
+  SOURCES mill/stability_test.cpp mill/extreme_test.cpp
   LIBS millopt_mill)
 millopt_add_test(optimizer_test LABELS optimizer
   SOURCES optimizer/nlopt_driver_test.cpp optimizer/design_space_test.cpp optimizer/study_test.cpp

@@ -1,0 +1,201 @@
+// The stiff and extreme suite: every case ends in a finite, physically sensible result with its
+// stability figures inside the limits, or in a refusal before the run. Runs are short (a few
+// seconds at most): a small fin pot, few balls, batches of a fraction of a revolution.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "dem/contact_params.h"
+#include "mill/filling.h"
+#include "mill/mill_run.h"
+#include "mill/stability.h"
+
+namespace millopt::mill {
+namespace {
+
+// A lab pot, D 120 mm, L 60 mm, three 8 x 6 mm fins, 30 Table 1 balls of 10 mm, 0.8 Nc.
+MillScene small_pot() {
+  MillScene s;
+  s.pot = {0.12, 0.06, {3, 0.008, 0.006}};
+  s.speed_rpm = 0.8 * critical_speed_rpm(0.12);
+  s.balls.diameter = 0.010;
+  s.balls.count = 30;
+  s.powder_mass = 0.05;
+  s.run.settle_time = 0.1;
+  s.run.warmup_revolutions = 0.25;
+  s.run.sample_revolutions = 2;
+  s.run.batch_revolutions = 0.25;
+  return s;
+}
+
+// "auto" time step, as the scene reader applies it.
+MillScene with_auto_step(MillScene s) {
+  s.run.time_step = 1e-6;
+  s.run.time_step = analyse_stability(s).auto_time_step;
+  return s;
+}
+
+// Runs the scene at its auto step and checks what every case must satisfy.
+MillResult run_sane(MillScene s, const char* name) {
+  s = with_auto_step(s);
+  const StabilityReport st = analyse_stability(s);
+  EXPECT_FALSE(st.beyond_limit()) << name;
+  EXPECT_GE(st.steps_per_contact, warn_steps_per_contact) << name;
+  const MillResult r = run_mill(s);
+  EXPECT_TRUE(std::isfinite(r.specific_impact_energy.mean) && std::isfinite(r.specific_impact_energy.stderr_)) << name;
+  EXPECT_TRUE(std::isfinite(r.power.mean) && std::isfinite(r.power.stderr_)) << name;
+  EXPECT_GE(r.specific_impact_energy.mean, 0.0) << name;
+  EXPECT_LT(r.max_overlap_ratio, stop_overlap_ratio) << name;
+  EXPECT_LT(r.max_step_travel, warn_step_travel) << name;
+  for (const auto& b : r.batches) EXPECT_LT(b.energy.relative_error(), stop_energy_error) << name;
+  return r;
+}
+
+TEST(Extreme, SteelBallsAtAutoRunAndTenMicrosecondsIsRefused) {
+  MillScene s = small_pot();
+  s.balls.count = 10;
+  s.balls.material = s.wall.material = {2.1e11, 0.3};
+  s.balls.density = 7850;
+  s.run.settle_time = 0.05;
+  s.run.warmup_revolutions = 0.1;
+  s.run.batch_revolutions = 0.1;
+  s.run.time_step = 1e-5;
+  EXPECT_TRUE(analyse_stability(s).beyond_limit()) << "dt = 10 us must be refused for steel";
+  const MillResult r = run_sane(s, "steel");
+  EXPECT_LT(r.max_overlap_ratio, 0.01) << "steel barely deforms";
+}
+
+TEST(Extreme, VerySoftBallsAreWarnedOrRefusedByTheOverlapBound) {
+  // E = 1e6 Pa: expected overlap 7 % of the radius in this pot (warned); 1e5 Pa: 22 % (refused).
+  MillScene s = small_pot();
+  s.balls.material = s.wall.material = {1e6, 0.23};
+  s.run.time_step = 1e-6;
+  const StabilityReport st = analyse_stability(s);
+  EXPECT_GT(st.expected_overlap_ratio, warn_overlap_ratio);
+  EXPECT_FALSE(st.too_soft());
+  EXPECT_FALSE(st.warnings.empty());
+  const MillResult r = run_sane(s, "E 1e6");
+  EXPECT_GT(r.max_overlap_ratio, 0.01) << "soft balls overlap visibly";
+  MillScene softer = s;
+  softer.balls.material = softer.wall.material = {1e5, 0.23};
+  EXPECT_TRUE(analyse_stability(softer).too_soft());
+  // Forced through anyway (as --allow-unstable would): a finite result or a diagnosis, never a NaN.
+  softer.run.time_step = analyse_stability(softer).auto_time_step;
+  try {
+    const MillResult f = run_mill(softer);
+    EXPECT_TRUE(std::isfinite(f.specific_impact_energy.mean));
+  } catch (const dem::NumericalFailure& e) {
+    EXPECT_EQ(e.report().quantity, "overlap");
+  }
+}
+
+TEST(Extreme, SpeedsFromCreepToCentrifuging) {
+  MillScene creep = small_pot();
+  creep.speed_rpm = 0.05 * creep.critical_speed();
+  creep.run.warmup_revolutions = 0.02;
+  creep.run.batch_revolutions = 0.02;
+  const MillResult slow = run_sane(creep, "0.05 Nc");
+  double e_at_1 = 0;
+  for (double f : {1.0, 1.5, 3.0}) {
+    MillScene s = small_pot();
+    s.speed_rpm = f * s.critical_speed();
+    s.run.warmup_revolutions = 2;  // time to reach the centrifuged state
+    s.run.batch_revolutions = 0.5;
+    const MillResult r = run_sane(s, "fast");
+    if (f == 1.0) e_at_1 = r.specific_impact_energy.mean;
+    if (f == 3.0) {
+      // Centrifuged: the charge rides with the shell, impacts and power fall towards zero.
+      EXPECT_LT(r.specific_impact_energy.mean, 0.1 * e_at_1);
+      EXPECT_LT(std::abs(r.power.mean), 0.2 * slow.power.mean + 0.05);
+    }
+  }
+  EXPECT_GT(slow.power.mean, 0.0) << "a creeping pot still lifts its charge";
+}
+
+TEST(Extreme, FillingFromAFewBallsToMoreThanHalf) {
+  MillScene sparse = small_pot();
+  sparse.balls.count = 1;
+  const MillResult one = run_sane(sparse, "one ball");
+  EXPECT_EQ(one.totals.collisions[static_cast<int>(dem::ContactKind::ball_ball)], 0);
+  MillScene few = small_pot();
+  few.balls.count = ball_count_for_fill(few.pot, few.balls.diameter, 0.02, few.balls.bed_porosity);
+  EXPECT_GE(few.balls.count, 5);
+  const MillResult sparse_fill = run_sane(few, "J = 0.02");
+  MillScene full = small_pot();
+  full.balls.count = ball_count_for_fill(full.pot, full.balls.diameter, 0.55, full.balls.bed_porosity);
+  EXPECT_GT(full.balls.count, 350);
+  const MillResult r = run_sane(full, "J = 0.55");
+  EXPECT_GT(r.totals.total_collisions(), 20 * sparse_fill.totals.total_collisions()) << "60x the balls";
+}
+
+TEST(Extreme, BallsOfThreeAndSixtyMillimetresInThe60LPot) {
+  MillScene big;
+  big.pot = {0.344, 0.690, {3, 0.020, 0.010}};
+  big.speed_rpm = 0.8 * critical_speed_rpm(0.344);
+  big.balls.diameter = 0.060;
+  big.balls.count = 20;
+  big.powder_mass = 10.2;
+  big.run.settle_time = 0.2;
+  big.run.warmup_revolutions = 0.25;
+  big.run.sample_revolutions = 2;
+  big.run.batch_revolutions = 0.25;
+  const MillResult large = run_sane(big, "60 mm");
+  EXPECT_GT(large.specific_impact_energy.mean, 0.0);
+  MillScene small = big;
+  small.balls.diameter = 0.003;
+  small.balls.count = 150;
+  small.run.settle_time = 0.05;
+  small.run.warmup_revolutions = 0.02;
+  small.run.batch_revolutions = 0.03;
+  run_sane(small, "3 mm");
+}
+
+TEST(Extreme, FinsAbsentTallAndWide) {
+  MillScene smooth = small_pot();
+  smooth.pot.fins = {};
+  run_sane(smooth, "no fins");
+  MillScene tall = small_pot();
+  tall.pot.fins = {3, 0.03, 0.006};  // D/4; the fin tips leave 60 mm between them
+  run_sane(tall, "fins D/4");
+  MillScene wide = small_pot();
+  wide.pot.fins = {3, 0.006, 0.015};  // wider than high
+  run_sane(wide, "fins wider than high");
+}
+
+TEST(Extreme, FrictionAndRestitutionAtTheirBounds) {
+  MillScene slippery = small_pot();
+  slippery.pot.fins = {};
+  slippery.balls.friction = slippery.wall.friction = 0.0;
+  const MillResult zero = run_sane(slippery, "mu 0");
+  MillScene grippy = slippery;
+  grippy.balls.friction = grippy.wall.friction = 0.8;
+  const MillResult usual = run_sane(grippy, "mu 0.8");
+  // A frictionless charge in a smooth pot is not lifted: it slides at the bottom.
+  EXPECT_LT(std::abs(zero.power.mean), 0.1 * usual.power.mean);
+  MillScene sticky = small_pot();
+  sticky.balls.friction = sticky.wall.friction = 1.5;
+  run_sane(sticky, "mu 1.5");
+  for (double e : {0.01, 0.99}) {
+    MillScene s = small_pot();
+    s.damping_ratio = dem::damping_ratio_for_restitution(dem::ContactLaw::linear_voigt, e);
+    run_sane(s, e < 0.5 ? "e 0.01" : "e 0.99");
+  }
+}
+
+TEST(Extreme, RockingAmplitudeZeroIsTumblingAndSixtyDegreesRuns) {
+  MillScene tumbling = small_pot();
+  MillScene flat = tumbling;
+  flat.rocking = Rocking{0.0, 0.2};
+  const MillResult a = run_sane(tumbling, "tumbling");
+  const MillResult b = run_sane(flat, "amplitude 0");
+  EXPECT_EQ(a.specific_impact_energy.mean, b.specific_impact_energy.mean) << "amplitude 0 is the tumbling step";
+  MillScene steep = tumbling;
+  steep.rocking = Rocking{60.0 * M_PI / 180.0, 0.2};
+  steep.run.sample_revolutions = 2;
+  steep.run.batch_revolutions = 0.05;  // batches are swing periods: 5 s each at 12 spm
+  const MillResult r = run_sane(steep, "amplitude 60 deg");
+  EXPECT_GT(r.swing_power.stderr_ + std::abs(r.swing_power.mean), 0.0) << "the swing drive does work";
+}
+
+}  // namespace
+}  // namespace millopt::mill
