@@ -2,9 +2,11 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <numbers>
 
 #include "dem/contact_params.h"
+#include "mill/convergence.h"
 #include "mill/filling.h"
 #include "mill/stability.h"
 
@@ -132,9 +134,62 @@ void read_contact(const JsonNode& c, MillScene& s) {
   }
 }
 
+namespace {
+
+// run.target_relative_error with run.convergence: the cheapest fidelity of a convergence table
+// (millopt convergence) whose measured error meets the target sets the step factor, the warm-up
+// and the sampled revolutions.
+void read_target_error(const JsonNode& r, mill::RunSettings& run) {
+  const JsonNode target = r.at("target_relative_error");
+  const double wanted = target.number("a relative error from 0.001 to 0.5", [](double v) { return v >= 0.001 && v <= 0.5; });
+  for (const char* key : {"time_step", "warmup_revolutions", "sample_revolutions"})
+    if (const auto k = r.find(key)) k->fail(std::string("no ") + key + ": run.target_relative_error picks it");
+  const JsonNode where = r.at("convergence");
+  if (!where.raw().is_string()) where.fail("the path of a convergence.json written by millopt convergence");
+  std::filesystem::path file = where.raw().get<std::string>();
+  if (file.is_relative()) file = std::filesystem::path(r.file()).parent_path() / file;
+  const JsonNode table = JsonNode::load_file(file.string());
+  if (!table.at("complete").boolean()) where.fail("a complete convergence table (" + file.string() + " is partial)");
+  std::vector<mill::Rung> rungs;
+  for (const JsonNode& g : table.at("rungs").elements()) try {
+    const auto& j = g.raw();
+    mill::Rung rung;
+    rung.axis = j.at("axis").get<std::string>();
+    rung.time_step = j.at("time_step").get<double>();
+    rung.time_step_factor = j.at("time_step_factor").get<double>();
+    rung.warmup_revolutions = j.at("warmup_revolutions").get<int>();
+    rung.sample_revolutions = j.at("sample_revolutions").get<int>();
+    rung.specific_impact_energy = {j.at("specific_impact_energy").get<double>(), j.at("specific_impact_energy_stderr").get<double>()};
+    rung.power = {j.at("power").get<double>(), j.at("power_stderr").get<double>()};
+    rung.wall_time = j.at("wall_time").get<double>();
+    rung.energy_deviation = j.at("energy_deviation").get<double>();
+    rung.power_deviation = j.at("power_deviation").get<double>();
+    rung.energy_relative_error = j.at("energy_relative_error").get<double>();
+    rung.power_relative_error = j.at("power_relative_error").get<double>();
+    rung.reference = j.at("reference").get<bool>();
+    rungs.push_back(rung);
+  } catch (const nlohmann::json::exception& e) {
+    g.fail(std::string("a rung as millopt convergence writes it (") + e.what() + ")");
+  }
+  const auto f = mill::cheapest_meeting(rungs, wanted);
+  if (!f) {
+    const auto loosest = mill::cheapest_meeting(rungs, 1e9);
+    target.fail("a target that a rung of " + file.string() + " meets" +
+                (loosest ? "" : " (it has no rung with two or more samples)"));
+  }
+  run.time_step_auto = true;
+  run.time_step_factor = f->time_step_factor;
+  run.warmup_revolutions = f->warmup_revolutions;
+  run.sample_revolutions = f->sample_revolutions;
+}
+
+}  // namespace
+
 void read_run(const JsonNode& r, MillScene& s) {
   r.expect_object({"time_step", "settle_time", "warmup_revolutions", "sample_revolutions", "seed", "threads",
-                   "impact_speed", "neighbour_skin"});
+                   "impact_speed", "neighbour_skin", "target_relative_error", "convergence"});
+  if (r.has("convergence") && !r.has("target_relative_error"))
+    r.at("convergence").fail("run.convergence only together with run.target_relative_error");
   auto& run = s.run;
   if (const auto dt = r.find("time_step"); dt && dt->is_string()) {
     dt->string({"auto"});
@@ -157,13 +212,14 @@ void read_run(const JsonNode& r, MillScene& s) {
   const double radius = 0.5 * s.balls.diameter;
   run.neighbour_skin = number_or(r, "neighbour_skin", run.neighbour_skin, "a skin in m, >= 0 and <= the ball radius",
                                  [radius](double v) { return v >= 0 && v <= radius; });
+  if (r.has("target_relative_error")) read_target_error(r, run);
 }
 
 // "auto" takes the step analyse_stability suggests; an explicit step must respect the limit.
 void apply_time_step_policy(const JsonNode& n, mill::MillScene& s, const SceneOptions& options) {
   const mill::StabilityReport st = mill::analyse_stability(s);
   if (s.run.time_step_auto) {
-    s.run.time_step = st.auto_time_step;
+    s.run.time_step = st.auto_time_step * s.run.time_step_factor;
     return;
   }
   if (st.beyond_limit() && !options.allow_unstable) {

@@ -29,6 +29,7 @@ struct WallSurface {
 struct RunSettings {
   double time_step = 1e-5;          // [s] (paper Table 1: 10 us)
   bool time_step_auto = false;      // chosen by analyse_stability (stability.h)
+  double time_step_factor = 1.0;    // of the "auto" step (a fidelity picked by target error)
   double settle_time = 0.5;         // charge settles in the resting pot for this long [s]
   double warmup_revolutions = 1.0;  // discarded after spin-up
   int sample_revolutions = 3;       // sampled window (>= 2: the batches give the standard error)
