@@ -15,6 +15,7 @@ option(MILLOPT_NATIVE "Compile for the build machine's CPU (-march=native)" ON)
 option(MILLOPT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(MILLOPT_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(MILLOPT_BUILD_BENCH "Build the Google Benchmark programs in bench/" ON)
+option(MILLOPT_FUZZ "Build the libFuzzer loader target (clang; see scripts/fuzz)" OFF)
 
 # A missing dependency is a configure error naming the Debian package that provides it.
 macro(millopt_require package debian_package)
@@ -45,6 +46,13 @@ if(MILLOPT_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=address,undefined)
 endif()
+if(MILLOPT_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "MILLOPT_FUZZ needs clang (apt install clang): configure with -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 # Version and build facts recorded in every result file.
 execute_process(COMMAND git describe --always --dirty --tags
@@ -59,6 +67,9 @@ configure_file(src/build_info.h.in ${CMAKE_BINARY_DIR}/generated/build_info.h @O
 
 add_subdirectory(src)
 add_subdirectory(optimizer)
+if(MILLOPT_FUZZ)
+  add_subdirectory(tests/fuzz)
+endif()
 if(MILLOPT_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

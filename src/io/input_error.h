@@ -8,7 +8,7 @@ namespace millopt::io {
 
 class InputError : public std::runtime_error {
  public:
-  InputError(std::string file, std::string path, std::string message)
+  InputError(std::string file, std::string path, const std::string& message)
       : std::runtime_error(file + ": " + (path.empty() ? "" : path + ": ") + message),
         file_(std::move(file)), path_(std::move(path)) {}
   const std::string& file() const { return file_; }

@@ -9,7 +9,7 @@ namespace millopt::io {
 namespace {
 std::string describe(const nlohmann::json& v) {
   std::string s = v.dump(-1, ' ', true, nlohmann::json::error_handler_t::replace);
-  if (s.size() > 60) s = s.substr(0, 57) + "...";
+  if (s.size() > 60) s.replace(57, std::string::npos, "...");
   return s;
 }
 std::string type_name(const nlohmann::json& v) { return v.type_name(); }

@@ -6,7 +6,12 @@ set -u
 millopt=$1
 corpus=$2
 failed=0 passed=0
-for input in "$corpus"/scene-*.json "$corpus"/calibration-*.json "$corpus"/study-*.json; do
+# Generated cases, too big to commit: a 100 MB scene (sparse file) with its expected fragment.
+generated=$(mktemp -d)
+trap 'rm -rf "$generated"' EXIT
+truncate -s 100M "$generated/scene-100MB.json"
+echo "bytes, expected at most" > "$generated/scene-100MB.expect"
+for input in "$corpus"/scene-*.json "$generated"/scene-*.json "$corpus"/calibration-*.json "$corpus"/study-*.json; do
   case $(basename "$input") in scene-*) command=simulate ;; calibration-*) command=calibrate ;; *) command=optimize ;; esac
   expect_file=${input%.json}.expect
   expected=$(cat "$expect_file")
@@ -24,6 +29,22 @@ for input in "$corpus"/scene-*.json "$corpus"/calibration-*.json "$corpus"/study
     failed=$((failed + 1))
   else
     passed=$((passed + 1))
+  fi
+done
+# An output directory that cannot be created (a file stands in its way): exit 1 with a clear
+# message before any work, for simulate and optimize alike.
+blocker=$generated/a-file
+touch "$blocker"
+scene=$(dirname "$corpus")/../../studies/lab-mill.json
+study=$(dirname "$corpus")/study-tiny.json
+for run in "simulate $scene" "optimize $study"; do
+  err=$("$millopt" $run --out "$blocker/out" 2>&1 >/dev/null)
+  rc=$?
+  if [[ $rc -eq 1 && $err == *"$blocker/out"* ]]; then
+    passed=$((passed + 1))
+  else
+    echo "FAIL unwritable output for '${run%% *}': exit $rc, got: $err"
+    failed=$((failed + 1))
   fi
 done
 echo "$passed passed, $failed failed"

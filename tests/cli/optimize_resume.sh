@@ -19,12 +19,16 @@ check "uninterrupted run exits 0 ($(tail -2 "$work/full.log"))" '[[ $? -eq 0 ]]'
 evaluations=$(($(wc -l < "$work/full/journal.jsonl") - 1))
 check "the run made evaluations ($evaluations)" '[[ $evaluations -ge 4 ]]'
 
-# Kill at three moments, resuming each time.
+# Kill at four random moments (0.3-3 s into each attempt; the seed is printed to replay a
+# failure), resuming each time.
+seed=${MILLOPT_KILL_SEED:-$RANDOM}
+echo "kill delays from seed $seed"
+delays=$(python3 -c "import random; random.seed($seed); print(' '.join(f'{random.uniform(0.3, 3.0):.2f}' for _ in range(4)))")
 "$millopt" optimize "$study" --out "$work/killed" > /dev/null 2>&1 &
-pid=$!; sleep 1.5; kill -9 $pid 2>/dev/null; wait $pid 2>/dev/null
-for delay in 2 3; do
+pid=$!; sleep "${delays%% *}"; kill -9 $pid 2>/dev/null; wait $pid 2>/dev/null
+for delay in ${delays#* }; do
   "$millopt" optimize "$study" --out "$work/killed" --resume > /dev/null 2>&1 &
-  pid=$!; sleep $delay; kill -9 $pid 2>/dev/null; wait $pid 2>/dev/null
+  pid=$!; sleep "$delay"; kill -9 $pid 2>/dev/null; wait $pid 2>/dev/null
 done
 "$millopt" optimize "$study" --out "$work/killed" --resume > "$work/resume.log" 2>&1
 check "final resume exits 0 ($(tail -2 "$work/resume.log"))" '[[ $? -eq 0 ]]'

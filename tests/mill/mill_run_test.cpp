@@ -115,5 +115,26 @@ TEST(MillRun, SameSeedAndThreadsGiveIdenticalResults) {
   EXPECT_NE(run_mill(s).totals.total_collisions(), a.totals.total_collisions()) << "the seed changes the packing";
 }
 
+// A different thread count sums the forces in another order, so the trajectory differs; the
+// statistics must not: E_W and power agree within their combined standard errors (3 sigma).
+TEST(MillRun, OneAndTwoThreadsGiveTheSameStatistics) {
+  MillScene s = testing::lab_scene(100, 0.8, true);
+  s.run.settle_time = 0.1;
+  s.run.warmup_revolutions = 0.25;
+  s.run.sample_revolutions = 4;
+  s.run.threads = 1;
+  const MillResult one = run_mill(s);
+  s.run.threads = 2;
+  const MillResult two = run_mill(s);
+  const auto agree = [](const Estimate& a, const Estimate& b) {
+    return std::abs(a.mean - b.mean) <= 3.0 * std::hypot(a.stderr_, b.stderr_);
+  };
+  EXPECT_NE(one.totals.total_collisions(), two.totals.total_collisions()) << "the trajectories differ";
+  EXPECT_TRUE(agree(one.specific_impact_energy, two.specific_impact_energy))
+      << one.specific_impact_energy.mean << " +- " << one.specific_impact_energy.stderr_ << " against "
+      << two.specific_impact_energy.mean << " +- " << two.specific_impact_energy.stderr_;
+  EXPECT_TRUE(agree(one.power, two.power)) << one.power.mean << " against " << two.power.mean;
+}
+
 }  // namespace
 }  // namespace millopt::mill

@@ -1,10 +1,11 @@
 #pragma once
 // Small mill scenes for the tests, built directly (no JSON).
 #include "mill/mill_scene.h"
+#include "mill/stability.h"
 
 namespace millopt::mill::testing {
 
-// A 12 cm lab pot with 10 mm balls and the paper's Table 1 materials.
+// A 12 cm lab pot with 10 mm balls of Table 1 density and friction, softer than Table 1.
 inline MillScene lab_scene(int balls, double fraction_of_critical, bool fins) {
   MillScene s;
   s.pot.diameter = 0.12;
@@ -14,13 +15,14 @@ inline MillScene lab_scene(int balls, double fraction_of_critical, bool fins) {
   s.balls.diameter = 0.010;
   s.balls.count = balls;
   s.powder_mass = 0.1;
-  // Softer than Table 1 (5e7 Pa) so that 10 us steps resolve a contact in about 7 steps.
-  s.balls.material.youngs_modulus = 5e7;
-  s.wall.material.youngs_modulus = 5e7;
-  s.run.time_step = 1e-5;
+  // Softer than Table 1 (1e7 Pa) so that steps of about 9 us are within the spin limit.
+  s.balls.material.youngs_modulus = 1e7;
+  s.wall.material.youngs_modulus = 1e7;
   s.run.settle_time = 0.2;
   s.run.warmup_revolutions = 0.5;
   s.run.sample_revolutions = 2;
+  s.run.time_step = 1e-5;
+  s.run.time_step = analyse_stability(s).auto_time_step;  // "auto"
   return s;
 }
 
