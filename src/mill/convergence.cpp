@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 namespace millopt::mill {
 
@@ -9,18 +10,23 @@ namespace {
 
 constexpr int sampling_batches = 2 + 8;  // the largest warm-up plus the most samples
 
-Rung cut(const MillResult& r, int warmup, int samples, double dt, double factor, const char* axis) {
+// The rung of `samples` batches after `warmup` revolutions. `first` is the index of its first
+// batch in r.batches: the warm-up itself for the sampling run (recorded from spin-up), 0 for a
+// time-step run (whose warm-up run_mill discarded).
+Rung cut(const MillResult& r, int warmup, int samples, std::size_t first, double dt, double factor, const char* axis) {
+  if (first + static_cast<std::size_t>(samples) > r.batches.size())
+    throw std::logic_error("convergence ladder: a rung needs more batches than the run recorded");
   Rung g;
   g.axis = axis;
   g.time_step = dt;
   g.time_step_factor = factor;
   g.warmup_revolutions = warmup;
   g.sample_revolutions = samples;
-  const std::span<const BatchRecord> used(r.batches.data() + warmup, static_cast<std::size_t>(samples));
+  const std::span<const BatchRecord> used(r.batches.data() + first, static_cast<std::size_t>(samples));
   g.specific_impact_energy = batch_mean(used, &BatchRecord::specific_impact_energy);
   g.power = batch_mean(used, &BatchRecord::power);
   g.wall_time = r.presample_wall_time;
-  for (int b = 0; b < warmup + samples; ++b) g.wall_time += r.batches[b].wall_time;
+  for (std::size_t b = 0; b < first + static_cast<std::size_t>(samples); ++b) g.wall_time += r.batches[b].wall_time;
   return g;
 }
 
@@ -64,13 +70,13 @@ std::vector<Rung> ladder(const MillResult& sampling, double auto_dt,
                          const std::vector<std::pair<double, MillResult>>& time_step_runs) {
   std::vector<Rung> sampled;
   for (int w : ladder_warmups)
-    for (int n : ladder_samples) sampled.push_back(cut(sampling, w, n, auto_dt, 1.0, "sampling"));
+    for (int n : ladder_samples) sampled.push_back(cut(sampling, w, n, static_cast<std::size_t>(w), auto_dt, 1.0, "sampling"));
   Rung ref = sampled.back();  // 2 warm-up, 8 samples
   sampled.back().reference = true;
   deviations(sampled, ref);
 
-  std::vector<Rung> steps{cut(sampling, 1, 2, auto_dt, 1.0, "time_step")};
-  for (const auto& [dt, r] : time_step_runs) steps.push_back(cut(r, 1, 2, dt, dt / auto_dt, "time_step"));
+  std::vector<Rung> steps{cut(sampling, 1, 2, 1, auto_dt, 1.0, "time_step")};
+  for (const auto& [dt, r] : time_step_runs) steps.push_back(cut(r, 1, 2, 0, dt, dt / auto_dt, "time_step"));
   const auto finest = std::min_element(steps.begin(), steps.end(),
                                        [](const Rung& a, const Rung& b) { return a.time_step < b.time_step; });
   finest->reference = true;

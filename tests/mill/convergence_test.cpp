@@ -25,10 +25,14 @@ MillResult synthetic_run(int batches, double offset, double batch_wall_time) {
 
 TEST(Convergence, RungsAreCutFromTheBatches) {
   const MillResult sampling = synthetic_run(10, 0.0, 2.0);
-  const std::vector<std::pair<double, MillResult>> steps{{0.5e-6, synthetic_run(3, 0.2, 4.0)},
-                                                         {0.25e-6, synthetic_run(3, 0.0, 8.0)}};
+  // Time-step runs hold only their 2 sampled batches: run_mill discarded the warm-up.
+  const std::vector<std::pair<double, MillResult>> steps{{0.5e-6, synthetic_run(2, 0.2, 4.0)},
+                                                         {0.25e-6, synthetic_run(2, 0.0, 8.0)}};
   const auto rungs = ladder(sampling, 1e-6, steps);
   ASSERT_EQ(rungs.size(), 12u + 3u);
+  EXPECT_NEAR(rungs[13].specific_impact_energy.mean, 0.5 * (steps[0].second.batches[0].specific_impact_energy +
+                                                            steps[0].second.batches[1].specific_impact_energy), 1e-12);
+  EXPECT_NEAR(rungs[13].wall_time, 5.0 + 2 * 4.0, 1e-12);
   // warm-up 2, 8 samples: the reference of the sampling axis.
   const Rung& ref = rungs[11];
   EXPECT_TRUE(ref.reference);
@@ -50,10 +54,14 @@ TEST(Convergence, RungsAreCutFromTheBatches) {
   EXPECT_NEAR(rungs[13].power_relative_error, std::max(0.2, rungs[13].power.stderr_) / rungs[14].power.mean, 1e-12);
 }
 
+TEST(Convergence, ARunTooShortForTheLadderIsRefused) {
+  EXPECT_THROW(ladder(synthetic_run(5, 0.0, 1.0), 1e-6, {}), std::logic_error);
+}
+
 TEST(Convergence, CheapestFidelityMeetsTheTarget) {
   const MillResult sampling = synthetic_run(10, 0.0, 2.0);
-  const std::vector<std::pair<double, MillResult>> steps{{0.5e-6, synthetic_run(3, 0.0, 4.0)},
-                                                         {0.25e-6, synthetic_run(3, 0.0, 8.0)}};
+  const std::vector<std::pair<double, MillResult>> steps{{0.5e-6, synthetic_run(2, 0.0, 4.0)},
+                                                         {0.25e-6, synthetic_run(2, 0.0, 8.0)}};
   const auto rungs = ladder(sampling, 1e-6, steps);
   const auto loose = cheapest_meeting(rungs, 0.5);
   ASSERT_TRUE(loose.has_value());
