@@ -42,6 +42,10 @@ double mechanical_energy(const dem::Particles& p) {
   return e;
 }
 
+void warn_once(MillResult& result, const std::string& text) {
+  if (std::find(result.warnings.begin(), result.warnings.end(), text) == result.warnings.end()) result.warnings.push_back(text);
+}
+
 // The run-time bounds of stability.h, checked after each stretch of steps: a hard one stops the
 // run with a diagnosis, a soft one leaves a warning (once).
 template <class Engine>
@@ -49,22 +53,19 @@ void check_monitors(const Engine& engine, const char* phase, MillResult& result,
   const auto fail = [&](std::uint32_t ball, const char* quantity, const std::string& cause, const char* fix) {
     throw dem::NumericalFailure({engine.step_count(), engine.time(), ball, quantity, cause + " (" + phase + ")", fix});
   };
-  const auto warn_once = [&](const std::string& text) {
-    if (std::find(result.warnings.begin(), result.warnings.end(), text) == result.warnings.end()) result.warnings.push_back(text);
-  };
   const double overlap = engine.max_overlap_ratio();
   if (overlap > stop_overlap_ratio)
     fail(engine.max_overlap_ball(), "overlap",
          "ball-ball overlap reached " + std::to_string(overlap * 100).substr(0, 5) + " % of the radius: the contact is too soft "
          "for the impact speed, or the step too large", "raise the Young's modulus or reduce run.time_step (\"auto\")");
   if (overlap > warn_overlap_ratio)
-    warn_once("ball-ball overlap reached more than " + std::to_string(static_cast<int>(warn_overlap_ratio * 100)) +
+    warn_once(result, "ball-ball overlap reached more than " + std::to_string(static_cast<int>(warn_overlap_ratio * 100)) +
               " % of the radius: the balls are soft for these impacts");
   if (step_travel > stop_step_travel)
     fail(0, "speed", "a ball moved " + std::to_string(step_travel).substr(0, 5) + " radii in one step: contacts can be stepped over",
          "reduce run.time_step (\"auto\")");
   if (step_travel > warn_step_travel)
-    warn_once("a ball moved more than " + std::to_string(warn_step_travel).substr(0, 4) + " radii in one step");
+    warn_once(result, "a ball moved more than " + std::to_string(warn_step_travel).substr(0, 4) + " radii in one step");
 }
 
 // The energy balance of one batch against its bounds. The floor (1 % of the charge's kinetic
@@ -79,10 +80,9 @@ void check_energy(const Engine& engine, const EnergyBalance& b, double energy_sc
                                  "the pot's work and the contacts' dissipation differ by " + std::to_string(error * 100).substr(0, 5) +
                                      " % over one batch: the integration creates or loses energy",
                                  "reduce run.time_step (\"auto\")"});
-  const std::string text = "the energy balance of a batch is off by more than " +
-                           std::to_string(static_cast<int>(warn_energy_error * 100)) + " %: the step resolves contacts coarsely";
-  if (error > warn_energy_error && std::find(result.warnings.begin(), result.warnings.end(), text) == result.warnings.end())
-    result.warnings.push_back(text);
+  if (error > warn_energy_error)
+    warn_once(result, "the energy balance of a batch is off by more than " +
+                          std::to_string(static_cast<int>(warn_energy_error * 100)) + " %: the step resolves contacts coarsely");
 }
 
 template <class Law, bool HasFins, bool HasRocking>

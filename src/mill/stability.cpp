@@ -4,6 +4,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "dem/contact_law.h"
 #include "dem/contact_params.h"
 #include "dem/restitution.h"
 
@@ -33,7 +34,8 @@ ContactTimescale timescale(const dem::ContactParams& p, dem::ContactLaw law, dou
   t.stability_limit = damped_limit(zeta, t.frequency);
   // Tangential stiffness (at the peak overlap for Hertz-Mindlin) on the shared spin mode.
   const double delta = t.peak_overlap_ratio * radius;
-  const double kt = law == dem::ContactLaw::linear_voigt ? K * p.tangential_ratio : p.mindlin_coefficient * std::sqrt(r_eff * delta);
+  const double kt = law == dem::ContactLaw::linear_voigt ? dem::LinearVoigt::tangential_stiffness(p, delta, r_eff)
+                                                          : dem::HertzMindlin::tangential_stiffness(p, delta, r_eff);
   const double c = 1.0 + 2.5 * spin_sharing;
   t.spin_limit = damped_limit(zeta * std::sqrt(c), std::sqrt(c * kt / m_eff));
   return t;
