@@ -93,8 +93,7 @@ class Evaluator {
                           {"ball_mass", scene.balls.count * M_PI / 6 * std::pow(d.ball_diameter, 3) * scene.balls.density}};
     const auto t0 = std::chrono::steady_clock::now();
     try {
-      const mill::StabilityReport st0 = mill::analyse_stability(scene);
-      if (scene.run.time_step_auto) scene.run.time_step = st0.auto_time_step * scene.run.time_step_factor;
+      mill::resolve_auto_time_step(scene);
       const mill::StabilityReport st = mill::analyse_stability(scene);
       rec["time_step"] = scene.run.time_step;
       rec["steps_per_contact"] = st.steps_per_contact;
@@ -220,7 +219,7 @@ nlohmann::json resolved_study_json(const std::string& file, const optimizer::Stu
 // full evaluation, gives the cost of one and of the whole study (printed, not journaled).
 void estimate_cost(const optimizer::Study& st, int total) {
   mill::MillScene s = st.space.scene_of(st.space.design_of(st.space.start(), st.space.ball_diameter_choices().front()));
-  if (s.run.time_step_auto) s.run.time_step = mill::analyse_stability(s).auto_time_step * s.run.time_step_factor;
+  mill::resolve_auto_time_step(s);
   const double full_steps = (s.run.settle_time + (s.run.warmup_revolutions + s.run.sample_revolutions) *
                                                      s.revolution_period()) / s.run.time_step;
   mill::MillScene probe = s;

@@ -217,11 +217,11 @@ void read_run(const JsonNode& r, MillScene& s) {
 
 // "auto" takes the step analyse_stability suggests; an explicit step must respect the limit.
 void apply_time_step_policy(const JsonNode& n, mill::MillScene& s, const SceneOptions& options) {
-  const mill::StabilityReport st = mill::analyse_stability(s);
   if (s.run.time_step_auto) {
-    s.run.time_step = st.auto_time_step * s.run.time_step_factor;
+    mill::resolve_auto_time_step(s);
     return;
   }
+  const mill::StabilityReport st = mill::analyse_stability(s);
   if (st.beyond_limit() && !options.allow_unstable) {
     const auto where = n.find("run") ? n.at("run").find("time_step") : std::nullopt;
     char limits[256];

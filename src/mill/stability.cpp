@@ -78,4 +78,8 @@ StabilityReport analyse_stability(const MillScene& s) {
   return r;
 }
 
+void resolve_auto_time_step(MillScene& s) {
+  if (s.run.time_step_auto) s.run.time_step = analyse_stability(s).auto_time_step * s.run.time_step_factor;
+}
+
 }  // namespace millopt::mill

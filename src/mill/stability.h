@@ -78,4 +78,8 @@ struct StabilityReport {
 
 StabilityReport analyse_stability(const MillScene& scene);
 
+// For a scene with run.time_step_auto: sets run.time_step to the "auto" step times
+// run.time_step_factor. Leaves an explicit step alone.
+void resolve_auto_time_step(MillScene& scene);
+
 }  // namespace millopt::mill
