@@ -18,6 +18,7 @@ target_link_libraries(millopt_mill PUBLIC millopt_dem)
 add_library(millopt_io
   io/json_node.cpp
   io/scene_json.cpp
+  io/convergence_json.cpp
   io/summary_json.cpp
   io/atomic_file.cpp
   io/snapshot_writer.cpp

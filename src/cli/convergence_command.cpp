@@ -4,12 +4,14 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <span>
 #include <sstream>
 
 #include "build_info.h"
 #include "cli/exit_codes.h"
 #include "dem/numerical_failure.h"
 #include "io/atomic_file.h"
+#include "io/convergence_json.h"
 #include "io/input_error.h"
 #include "io/plot.h"
 #include "io/scene_json.h"
@@ -87,19 +89,6 @@ std::string markdown(const std::string& scene_file, const mill::MillScene& scene
   return o.str();
 }
 
-nlohmann::json rungs_json(const std::vector<mill::Rung>& rungs) {
-  nlohmann::json a = nlohmann::json::array();
-  for (const auto& g : rungs)
-    a.push_back({{"axis", g.axis}, {"time_step", g.time_step}, {"time_step_factor", g.time_step_factor},
-                 {"warmup_revolutions", g.warmup_revolutions}, {"sample_revolutions", g.sample_revolutions},
-                 {"specific_impact_energy", g.specific_impact_energy.mean},
-                 {"specific_impact_energy_stderr", g.specific_impact_energy.stderr_}, {"power", g.power.mean},
-                 {"power_stderr", g.power.stderr_}, {"wall_time", g.wall_time}, {"energy_deviation", g.energy_deviation},
-                 {"power_deviation", g.power_deviation}, {"energy_relative_error", g.energy_relative_error},
-                 {"power_relative_error", g.power_relative_error}, {"reference", g.reference}});
-  return a;
-}
-
 bool plot(const std::vector<mill::Rung>& rungs, const std::string& png) {
   io::PlotSpec spec{"Error of E_W and power against wall time (one scene)", "wall time [s]",
                     "relative error (max of |deviation| and standard error) [-]", true, true, {}};
@@ -133,7 +122,7 @@ void write_outputs(const ConvergenceOptions& o, const mill::MillScene& scene, co
   io::write_file_atomically(o.out_dir + "/convergence.md", markdown(o.scene_file, scene, rungs, complete, plotted));
   io::write_file_atomically(
       o.out_dir + "/convergence.json",
-      nlohmann::json{{"complete", complete}, {"rungs", rungs_json(rungs)}, {"fidelity_by_target", choices},
+      nlohmann::json{{"complete", complete}, {"rungs", io::rungs_json(rungs)}, {"fidelity_by_target", choices},
                      {"scene", io::scene_to_json(scene)}, {"provenance", io::provenance_json(scene.run.threads, scene.run.seed)}}
               .dump(2) + "\n");
 }
@@ -156,11 +145,12 @@ int convergence(ConvergenceOptions o) {
     const mill::MillResult sampling = mill::run_mill(mill::sampling_run_scene(scene, auto_dt));
     std::vector<std::pair<double, mill::MillResult>> step_runs;
     write_outputs(o, scene, mill::ladder(sampling, auto_dt, step_runs), false);
-    for (double f : {0.5, 0.25}) {
+    const std::span<const double> finer(mill::ladder_time_step_factors + 1, std::size(mill::ladder_time_step_factors) - 1);
+    for (double f : finer) {  // the auto rung itself is cut from the sampling run
       std::printf("time-step run at %.3g s ...\n", f * auto_dt);
       std::fflush(stdout);
       step_runs.emplace_back(f * auto_dt, mill::run_mill(mill::time_step_run_scene(scene, f * auto_dt)));
-      write_outputs(o, scene, mill::ladder(sampling, auto_dt, step_runs), step_runs.size() == 2);
+      write_outputs(o, scene, mill::ladder(sampling, auto_dt, step_runs), step_runs.size() == finer.size());
     }
   } catch (const mill::ChargeDoesNotFit& e) {
     std::cerr << "millopt convergence: invalid scene: " << o.scene_file << ": /balls: " << e.what() << '\n';

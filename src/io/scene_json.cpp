@@ -6,6 +6,7 @@
 #include <numbers>
 
 #include "dem/contact_params.h"
+#include "io/convergence_json.h"
 #include "mill/convergence.h"
 #include "mill/filling.h"
 #include "mill/stability.h"
@@ -150,27 +151,7 @@ void read_target_error(const JsonNode& r, mill::RunSettings& run) {
   if (file.is_relative()) file = std::filesystem::path(r.file()).parent_path() / file;
   const JsonNode table = JsonNode::load_file(file.string());
   if (!table.at("complete").boolean()) where.fail("a complete convergence table (" + file.string() + " is partial)");
-  std::vector<mill::Rung> rungs;
-  for (const JsonNode& g : table.at("rungs").elements()) try {
-    const auto& j = g.raw();
-    mill::Rung rung;
-    rung.axis = j.at("axis").get<std::string>();
-    rung.time_step = j.at("time_step").get<double>();
-    rung.time_step_factor = j.at("time_step_factor").get<double>();
-    rung.warmup_revolutions = j.at("warmup_revolutions").get<int>();
-    rung.sample_revolutions = j.at("sample_revolutions").get<int>();
-    rung.specific_impact_energy = {j.at("specific_impact_energy").get<double>(), j.at("specific_impact_energy_stderr").get<double>()};
-    rung.power = {j.at("power").get<double>(), j.at("power_stderr").get<double>()};
-    rung.wall_time = j.at("wall_time").get<double>();
-    rung.energy_deviation = j.at("energy_deviation").get<double>();
-    rung.power_deviation = j.at("power_deviation").get<double>();
-    rung.energy_relative_error = j.at("energy_relative_error").get<double>();
-    rung.power_relative_error = j.at("power_relative_error").get<double>();
-    rung.reference = j.at("reference").get<bool>();
-    rungs.push_back(rung);
-  } catch (const nlohmann::json::exception& e) {
-    g.fail(std::string("a rung as millopt convergence writes it (") + e.what() + ")");
-  }
+  const std::vector<mill::Rung> rungs = read_rungs(table.at("rungs"));
   const auto f = mill::cheapest_meeting(rungs, wanted);
   if (!f) {
     const auto loosest = mill::cheapest_meeting(rungs, 1e9);
