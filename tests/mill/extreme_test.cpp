@@ -9,18 +9,14 @@
 #include "mill/filling.h"
 #include "mill/mill_run.h"
 #include "mill/stability.h"
+#include "scenes.h"
 
 namespace millopt::mill {
 namespace {
 
 // A lab pot, D 120 mm, L 60 mm, three 8 x 6 mm fins, 30 Table 1 balls of 10 mm, 0.8 Nc.
 MillScene small_pot() {
-  MillScene s;
-  s.pot = {0.12, 0.06, {3, 0.008, 0.006}};
-  s.speed_rpm = 0.8 * critical_speed_rpm(0.12);
-  s.balls.diameter = 0.010;
-  s.balls.count = 30;
-  s.powder_mass = 0.05;
+  MillScene s = testing::table1_fin_pot(0.06, 30);
   s.run.settle_time = 0.1;
   s.run.warmup_revolutions = 0.25;
   s.run.sample_revolutions = 2;

@@ -26,4 +26,16 @@ inline MillScene lab_scene(int balls, double fraction_of_critical, bool fins) {
   return s;
 }
 
+// A 12 cm lab pot of length `length` with three 8 x 6 mm fins and `balls` Table 1 balls of 10 mm
+// (the paper's materials), 0.8 Nc, 50 g of powder; run settings left to the caller.
+inline MillScene table1_fin_pot(double length, int balls) {
+  MillScene s;
+  s.pot = {0.12, length, {3, 0.008, 0.006}};
+  s.speed_rpm = 0.8 * critical_speed_rpm(0.12);
+  s.balls.diameter = 0.010;
+  s.balls.count = balls;
+  s.powder_mass = 0.05;
+  return s;
+}
+
 }  // namespace millopt::mill::testing

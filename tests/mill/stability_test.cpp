@@ -56,12 +56,7 @@ TEST(Stability, PaperTable1FiguresMatchClosedForms) {
 // against shell, end plates and fins, pumps energy (E_W 4x too large) 20 % beyond the limit; the
 // energy balance catches it. At "auto" the balance closes.
 MillScene corner_pot(double time_step_factor) {
-  MillScene s;
-  s.pot = {0.12, 0.04, {3, 0.008, 0.006}};
-  s.speed_rpm = 0.8 * critical_speed_rpm(0.12);
-  s.balls.diameter = 0.010;
-  s.balls.count = 60;
-  s.powder_mass = 0.05;
+  MillScene s = testing::table1_fin_pot(0.04, 60);
   s.run.settle_time = 0.2;
   s.run.warmup_revolutions = 1;
   s.run.sample_revolutions = 5;
