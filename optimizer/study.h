@@ -1,12 +1,14 @@
 #pragma once
 // A study: the design space, the grinding target and calibration, the objective and
 // constraints, and the optimiser's settings. Read from JSON by src/io/study_json.cpp.
+#include <optional>
 #include <string>
 
 #include "design_space.h"
 #include "grinding/kinetics.h"
 #include "grinding/kp_relation.h"
 #include "nlopt_driver.h"
+#include "sweep.h"
 
 namespace millopt::optimizer {
 
@@ -30,6 +32,10 @@ struct Study {
   double max_power = 0;       // [W]; 0: no constraint
   double max_ball_mass = 0;   // [kg]; 0: no constraint
   OptimizerSettings optimizer;
+  // A sweep study (millopt sweep) instead of an optimisation: the swept variables, and the
+  // others' fixed values (the swept ones in `fixed` hold their first value).
+  std::optional<Sweep> sweep;
+  Design fixed;
 };
 
 // What one evaluation gives, from E_W (with its standard error) and the power.

@@ -28,14 +28,24 @@ add_library(millopt_io
   io/journal.cpp)
 target_link_libraries(millopt_io PUBLIC millopt_mill millopt_grinding millopt_optimizer nlohmann_json::nlohmann_json)
 
+# Reports of finished or partial runs: Markdown and self-contained HTML, figures by gnuplot.
+add_library(millopt_report
+  report/report_document.cpp
+  report/charts.cpp
+  report/run_report.cpp)
+target_link_libraries(millopt_report PUBLIC millopt_io)
+
 add_executable(millopt
   cli/main.cpp
   cli/simulate_command.cpp
   cli/calibrate_command.cpp
   cli/optimize_command.cpp
+  cli/design_evaluation.cpp
+  cli/sweep_command.cpp
+  cli/report_command.cpp
   cli/dem_cache.cpp
   cli/convergence_command.cpp)
-target_link_libraries(millopt PRIVATE millopt_io CLI11::CLI11)
+target_link_libraries(millopt PRIVATE millopt_report CLI11::CLI11)
 
 # Grinding kinetics: needs only E_W values, no DEM.
 add_library(millopt_grinding

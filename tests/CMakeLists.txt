@@ -27,7 +27,7 @@ add_test(NAME cli.bad_scene_inputs
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/bad_inputs.sh $<TARGET_FILE:millopt> ${CMAKE_CURRENT_SOURCE_DIR}/inputs/bad)
 set_tests_properties(cli.bad_scene_inputs PROPERTIES LABELS "cli")
 millopt_add_test(io_test LABELS io
-  SOURCES io/shipped_scenes_test.cpp io/study_json_test.cpp io/journal_test.cpp
+  SOURCES io/shipped_scenes_test.cpp io/study_json_test.cpp io/journal_test.cpp io/sweep_study_test.cpp
   LIBS millopt_io)
 target_compile_definitions(io_test PRIVATE MILLOPT_STUDIES_DIR="${CMAKE_SOURCE_DIR}/studies")
 millopt_add_test(grinding_test LABELS physics
@@ -50,3 +50,10 @@ add_test(NAME cli.optimize_resume
 set_tests_properties(cli.optimize_resume PROPERTIES LABELS "cli" TIMEOUT 900)
 add_test(NAME cli.convergence COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/convergence.sh $<TARGET_FILE:millopt>)
 set_tests_properties(cli.convergence PROPERTIES LABELS "cli")
+add_test(NAME cli.sweep_report
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/sweep_report.sh $<TARGET_FILE:millopt> ${CMAKE_CURRENT_SOURCE_DIR}/inputs
+                 ${CMAKE_SOURCE_DIR}/results)
+set_tests_properties(cli.sweep_report PROPERTIES LABELS "cli" TIMEOUT 600)
+millopt_add_test(report_test LABELS io
+  SOURCES report/report_document_test.cpp
+  LIBS millopt_report)

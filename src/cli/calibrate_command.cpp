@@ -139,10 +139,13 @@ int calibrate(const CalibrateOptions& o) {
                       {"version", build_info::version}, {"git_describe", build_info::git_describe}}}};
   io::write_file_atomically(o.out + "/calibration.json", out.dump(2) + "\n");
 
-  io::PlotSpec plot{"Grinding rate against specific impact energy" + std::string(in.illustrative ? " (ILLUSTRATIVE data)" : ""),
-                    "specific impact energy E_W [J/(kg s)]", "grinding rate Kp [s^-0.5]", false, false, {}};
-  io::Series points{"experiments (Kp +- standard error)", ew, kp, {}, false};
-  io::Series fitted{std::string("fit: ") + grinding::kp_form_name(rel.form), {}, {}, {}, true};
+  io::PlotSpec plot = io::plot_spec("Grinding rate against specific impact energy" +
+                                        std::string(in.illustrative ? " (ILLUSTRATIVE data)" : ""),
+                                    "specific impact energy E_W [J/(kg s)]", "grinding rate Kp [s^-0.5]");
+  io::Series points = io::point_series("experiments (Kp +- standard error)");
+  points.x = ew;
+  points.y = kp;
+  io::Series fitted = io::line_series(std::string("fit: ") + grinding::kp_form_name(rel.form));
   for (int k = 0; k <= 50; ++k) {
     const double e = rel.fitted_min * 0.8 + (rel.fitted_max * 1.2 - rel.fitted_min * 0.8) * k / 50.0;
     fitted.x.push_back(e);

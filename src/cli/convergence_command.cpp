@@ -19,6 +19,7 @@
 #include "mill/convergence.h"
 #include "mill/filling.h"
 #include "mill/stability.h"
+#include "report/charts.h"
 
 namespace millopt::cli {
 
@@ -89,27 +90,9 @@ std::string markdown(const std::string& scene_file, const mill::MillScene& scene
   return o.str();
 }
 
-bool plot(const std::vector<mill::Rung>& rungs, const std::string& png) {
-  io::PlotSpec spec{"Error of E_W and power against wall time (one scene)", "wall time [s]",
-                    "relative error (max of |deviation| and standard error) [-]", true, true, {}};
-  io::Series ew{"E_W, sampling axis", {}, {}, {}, false}, pw{"power, sampling axis", {}, {}, {}, false};
-  io::Series ew_dt{"E_W, time-step axis", {}, {}, {}, false}, pw_dt{"power, time-step axis", {}, {}, {}, false};
-  for (const auto& g : rungs) {
-    if (g.reference || g.sample_revolutions < 2) continue;
-    const bool sampling = g.axis == "sampling";
-    (sampling ? ew : ew_dt).x.push_back(g.wall_time);
-    (sampling ? ew : ew_dt).y.push_back(std::max(g.energy_relative_error, 1e-4));
-    (sampling ? pw : pw_dt).x.push_back(g.wall_time);
-    (sampling ? pw : pw_dt).y.push_back(std::max(g.power_relative_error, 1e-4));
-  }
-  for (auto* s : {&ew, &pw, &ew_dt, &pw_dt})
-    if (!s->x.empty()) spec.series.push_back(*s);
-  return io::plot_png(spec, png);
-}
-
 void write_outputs(const ConvergenceOptions& o, const mill::MillScene& scene, const std::vector<mill::Rung>& rungs,
                    bool complete) {
-  const bool plotted = plot(rungs, o.out_dir + "/error_vs_wall_time.png");
+  const bool plotted = io::plot_png(report::error_against_wall_time(rungs), o.out_dir + "/error_vs_wall_time.png");
   nlohmann::json choices = nlohmann::json::array();
   for (double t : target_errors) {
     const auto f = mill::cheapest_meeting(rungs, t);

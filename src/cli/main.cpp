@@ -10,6 +10,8 @@
 #include "cli/convergence_command.h"
 #include "cli/optimize_command.h"
 #include "cli/simulate_command.h"
+#include "cli/report_command.h"
+#include "cli/sweep_command.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"millopt: design tumbling and rocking ball mills by DEM simulation"};
@@ -20,6 +22,8 @@ int main(int argc, char** argv) {
   millopt::cli::add_predict_command(app);
   millopt::cli::add_optimize_command(app);
   millopt::cli::add_convergence_command(app);
+  millopt::cli::add_sweep_command(app);
+  millopt::cli::add_report_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::RuntimeError& e) {

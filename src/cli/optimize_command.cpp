@@ -17,6 +17,7 @@
 #include <sstream>
 
 #include "build_info.h"
+#include "cli/design_evaluation.h"
 #include "cli/exit_codes.h"
 #include "dem/numerical_failure.h"
 #include "io/atomic_file.h"
@@ -36,151 +37,58 @@ namespace millopt::cli {
 
 namespace {
 
-std::atomic<int> interrupts{0};
-void on_signal(int) {
-  if (interrupts.fetch_add(1) > 0) _exit(130);  // second signal: leave now; the journal is whole
-}
-
-struct Interrupted {};
-
 struct OptimizeOptions {
   std::string study_file, out;
   bool resume = false;
   int threads = 0;
 };
 
-// Design vector written so that it reads back bit-identically (JSON doubles round-trip at 17 digits).
-nlohmann::json design_json(const optimizer::Design& d) {
-  return {{"ball_diameter", d.ball_diameter}, {"fin_height", d.fin_height}, {"fill", d.fill},
-          {"speed_fraction", d.speed_fraction}};
-}
-
+// The optimiser's evaluations: NLopt may ask for a point again (the start after the noise probe,
+// constraint calls), answered from memory without a new journal entry.
 class Evaluator {
  public:
   Evaluator(const optimizer::Study& study, io::Journal& journal, int total)
       : study_(study), journal_(journal), total_(total), start_(std::chrono::steady_clock::now()) {}
 
-  // One evaluation: from the journal when it already holds it, else by the DEM.
   nlohmann::json evaluate(const std::vector<double>& x, double ball_choice) {
-    // NLopt may ask for a point again (the start after the noise probe, constraint calls): answer
-    // it from memory, without a new journal entry.
     const auto key = std::make_pair(ball_choice, x);
     if (const auto hit = seen_.find(key); hit != seen_.end()) return hit->second;
-    nlohmann::json r = evaluate_new(x, ball_choice);
+    const int replayed_before = journal_.replayed();
+    nlohmann::json r = journal_.next({{"x", x}, {"ball_diameter_choice", ball_choice}}, [&] {
+      const optimizer::Design d = study_.space.design_of(x, ball_choice);
+      return evaluate_design(study_, d, study_.space.scene_of(d));
+    });
+    if (journal_.replayed() == replayed_before) progress(r);
     seen_.emplace(key, r);
     return r;
   }
 
-  int replayed() const { return replayed_; }
-
  private:
-  nlohmann::json evaluate_new(const std::vector<double>& x, double ball_choice) {
-    const int index = next_++;
-    if (index < static_cast<int>(journal_.records().size())) {
-      const nlohmann::json& r = journal_.records()[index];
-      if (r.at("x") != nlohmann::json(x) || r.at("ball_diameter_choice") != nlohmann::json(ball_choice))
-        throw std::runtime_error("the journal does not match the optimiser's replay at evaluation " + std::to_string(index) +
-                                 " (was the study or the program changed?)");
-      ++replayed_;
-      return r;
-    }
-    if (interrupts.load() > 0) throw Interrupted{};
-    const optimizer::Design d = study_.space.design_of(x, ball_choice);
-    mill::MillScene scene = study_.space.scene_of(d);
-    nlohmann::json rec = {{"index", index}, {"x", x}, {"ball_diameter_choice", ball_choice}, {"design", design_json(d)},
-                          {"balls", scene.balls.count}, {"pot_diameter", scene.pot.diameter},
-                          {"pot_length", scene.pot.length}, {"critical_speed_rpm", scene.critical_speed()},
-                          {"ball_mass", scene.balls.count * M_PI / 6 * std::pow(d.ball_diameter, 3) * scene.balls.density}};
-    const auto t0 = std::chrono::steady_clock::now();
-    try {
-      mill::resolve_auto_time_step(scene);
-      const mill::StabilityReport st = mill::analyse_stability(scene);
-      rec["time_step"] = scene.run.time_step;
-      rec["steps_per_contact"] = st.steps_per_contact;
-      if (st.beyond_limit())
-        throw std::invalid_argument("time step " + std::to_string(scene.run.time_step) + " s beyond this design's stability limit " +
-                                    std::to_string(st.stability_limit) + " s");
-      if (st.too_soft())
-        throw std::invalid_argument("balls too soft for this design: expected overlap " +
-                                    std::to_string(st.expected_overlap_ratio * 100) + " % of the radius");
-      if (scene.balls.count < 1) throw std::invalid_argument("the filling holds no ball");
-      const mill::MillResult r = mill::run_mill(scene);
-      if (study_.relation.range_of(r.specific_impact_energy.mean) == grinding::KpRelation::Range::far_outside)
-        throw std::invalid_argument("E_W = " + std::to_string(r.specific_impact_energy.mean) + " J/(kg s) lies more than " +
-                                    std::to_string(grinding::far_outside_factor) + "x outside the calibrated range [" +
-                                    std::to_string(study_.relation.fitted_min) + ", " + std::to_string(study_.relation.fitted_max) + "]");
-      const optimizer::Objectives o = optimizer::objectives_of(study_, r.specific_impact_energy.mean,
-                                                               r.specific_impact_energy.stderr_, r.power.mean, scene.powder_mass);
-      rec.update({{"status", "ok"}, {"specific_impact_energy", r.specific_impact_energy.mean},
-                  {"specific_impact_energy_stderr", r.specific_impact_energy.stderr_}, {"power", r.power.mean},
-                  {"power_stderr", r.power.stderr_}, {"kp", o.kp}, {"kp_stderr", o.kp_stderr},
-                  {"grinding_time", o.grinding_time}, {"grinding_time_stderr", o.grinding_time_stderr},
-                  {"specific_energy", o.specific_energy}, {"throughput", o.throughput},
-                  {"objective", optimizer::objective_value(study_, o)}, {"powder_mass", scene.powder_mass},
-                  {"extrapolated", study_.relation.range_of(r.specific_impact_energy.mean) !=
-                                       grinding::KpRelation::Range::inside}});
-      rec["feasible"] = (study_.max_power <= 0 || r.power.mean <= study_.max_power) &&
-                        (study_.max_ball_mass <= 0 || rec["ball_mass"].get<double>() <= study_.max_ball_mass);
-    } catch (const dem::NumericalFailure& e) {
-      rec.update({{"status", "failed"}, {"reason", e.what()}, {"feasible", false}});
-    } catch (const std::invalid_argument& e) {  // charge does not fit, unreachable target, unstable step
-      rec.update({{"status", "failed"}, {"reason", e.what()}, {"feasible", false}});
-    }
-    rec["wall_time"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    journal_.append(rec);
-    progress(rec);
-    return rec;
-  }
-
   void progress(const nlohmann::json& rec) {
     if (rec["status"] == "ok" && rec["feasible"] == true && rec["objective"].get<double>() < best_) best_ = rec["objective"];
     const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-    const int done_now = next_ - replayed_;
-    const double eta = done_now > 0 ? elapsed / done_now * std::max(0, total_ - next_) : 0;
+    const int next = journal_.count(), done_now = next - journal_.replayed();
+    const double eta = done_now > 0 ? elapsed / done_now * std::max(0, total_ - next) : 0;
     const std::string outcome =
         rec["status"] == "ok"
             ? std::to_string(rec["objective"].get<double>()) + (rec["feasible"] == true ? "" : " (infeasible)")
             : "failed: " + rec["reason"].get<std::string>();
     char line[512];
     std::snprintf(line, sizeof line, "evaluation %d of at most %d: d %.1f mm, fin %.1f mm, J %.3f, N/Nc %.3f -> %s; best %s; ETA %.0f s",
-                  next_, total_, rec["design"]["ball_diameter"].get<double>() * 1e3,
+                  next, total_, rec["design"]["ball_diameter"].get<double>() * 1e3,
                   rec["design"]["fin_height"].get<double>() * 1e3, rec["design"]["fill"].get<double>(),
                   rec["design"]["speed_fraction"].get<double>(), outcome.c_str(),
                   std::isfinite(best_) ? std::to_string(best_).c_str() : "none yet", eta);
-    // One updating line on a terminal, plain log lines otherwise.
-    if (tty_) std::printf("\r\033[K%s", line);
-    else std::printf("%s\n", line);
-    std::fflush(stdout);
+    print_progress(line);
   }
 
   const optimizer::Study& study_;
-  io::Journal& journal_;
+  JournaledEvaluations journal_;
   int total_;
-  int next_ = 0, replayed_ = 0;
   double best_ = INFINITY;
   std::chrono::steady_clock::time_point start_;
   std::map<std::pair<double, std::vector<double>>, nlohmann::json> seen_;
-  bool tty_ = ::isatty(1) != 0;
 };
-
-std::string csv_of(const std::vector<nlohmann::json>& records) {
-  std::ostringstream c;
-  c.precision(10);
-  c << "index,status,ball_diameter_m,fin_height_m,fill,speed_fraction,balls,specific_impact_energy_J_per_kg_s,"
-       "specific_impact_energy_stderr,power_W,power_stderr,kp_per_root_s,kp_stderr,grinding_time_s,grinding_time_stderr,"
-       "specific_energy_kWh_per_t,throughput_kg_per_h,feasible,wall_time_s\n";
-  const auto num = [](const nlohmann::json& r, const char* k) { return r.contains(k) ? r[k].dump() : std::string(); };
-  for (const auto& r : records) {
-    const auto& d = r["design"];
-    c << r["index"] << ',' << r["status"].get<std::string>() << ',' << d["ball_diameter"] << ',' << d["fin_height"] << ','
-      << d["fill"] << ',' << d["speed_fraction"] << ',' << r["balls"] << ',' << num(r, "specific_impact_energy") << ','
-      << num(r, "specific_impact_energy_stderr") << ',' << num(r, "power") << ',' << num(r, "power_stderr") << ','
-      << num(r, "kp") << ',' << num(r, "kp_stderr") << ',' << num(r, "grinding_time") << ','
-      << num(r, "grinding_time_stderr") << ',' << num(r, "specific_energy") << ',' << num(r, "throughput") << ','
-      << r["feasible"] << ',' << r["wall_time"] << '\n';
-  }
-  return c.str();
-}
 
 // The study as it will run: the input and everything derived from it.
 nlohmann::json resolved_study_json(const std::string& file, const optimizer::Study& st, int per_choice) {
@@ -265,36 +173,9 @@ std::string summary_markdown(const optimizer::Study& st, const nlohmann::json& b
 }
 
 int optimize(const OptimizeOptions& o) {
-  optimizer::Study study;
-  std::string study_text;
-  try {
-    const io::JsonNode root = io::JsonNode::load_file(o.study_file);
-    study = io::read_study(root);
-    std::ifstream cal(study.calibration_file);
-    std::stringstream cal_text;
-    cal_text << cal.rdbuf();
-    study_text = root.raw().dump() + cal_text.str();
-  } catch (const io::InputError& e) {
-    std::cerr << "millopt optimize: invalid study: " << e.what() << '\n';
-    return exit_invalid_input;
-  }
-  if (o.threads > 0) study.space.base.run.threads = o.threads;
-  study_text += "threads=" + std::to_string(study.space.base.run.threads);
-  const std::string hash = io::text_hash(study_text);
-  const std::string journal_path = o.out + "/journal.jsonl";
-  if (std::filesystem::exists(journal_path) && !o.resume) {
-    std::cerr << "millopt optimize: " << journal_path << " exists: pass --resume to continue that study, or choose another --out\n";
-    return exit_invalid_input;
-  }
-  io::prepare_output_directory(o.out);
-  std::unique_ptr<io::Journal> journal;
-  try {
-    journal = std::make_unique<io::Journal>(journal_path, hash);
-  } catch (const std::runtime_error& e) {
-    std::cerr << "millopt optimize: " << e.what() << '\n';
-    return exit_invalid_input;
-  }
-  if (journal->dropped_torn_line()) std::printf("journal: dropped a torn last line (interrupted write)\n");
+  auto opened = open_study("optimize", o.study_file, o.out, o.resume, o.threads, false);
+  if (const int* code = std::get_if<int>(&opened)) return *code;
+  auto& [study, hash, journal] = std::get<OpenStudy>(opened);
 
   const auto choices = study.space.ball_diameter_choices();
   const int per_choice = std::max(1, study.optimizer.max_evaluations / static_cast<int>(choices.size()));
@@ -312,11 +193,10 @@ int optimize(const OptimizeOptions& o) {
   estimate_cost(study, total);
   std::fflush(stdout);
 
-  std::signal(SIGINT, on_signal);
-  std::signal(SIGTERM, on_signal);
   Evaluator evaluator(study, *journal, total);
   int code = exit_ok;
   try {
+    const InterruptScope interrupts;
     for (double choice : choices) {
       if (!continuous) {
         evaluator.evaluate({}, choice);
@@ -358,8 +238,6 @@ int optimize(const OptimizeOptions& o) {
                 journal->records().size(), o.study_file.c_str(), o.out.c_str());
     code = 130;
   }
-  std::signal(SIGINT, SIG_DFL);
-  std::signal(SIGTERM, SIG_DFL);
   if (::isatty(1)) std::printf("\n");
 
   // Results from the journal: best overall, best per ball size, the top designs.
@@ -384,7 +262,7 @@ int optimize(const OptimizeOptions& o) {
                               t["design"]["ball_diameter"] != r["design"]["ball_diameter"]);
     if (distinct && top.size() < 5) top.push_back(r);
   }
-  io::write_file_atomically(o.out + "/evaluations.csv", csv_of(journal->records()));
+  io::write_file_atomically(o.out + "/evaluations.csv", evaluations_csv(journal->records()));
   nlohmann::json best = {{"study", study.name}, {"objective_kind", optimizer::objective_name(study.objective)},
                          {"complete", code == exit_ok}, {"evaluations", journal->records().size()},
                          {"calibration_illustrative", study.calibration_illustrative},

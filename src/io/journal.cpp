@@ -27,47 +27,53 @@ void write_all(int fd, const std::string& s, const std::string& path) {
 }
 }  // namespace
 
+JournalContents read_journal(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error("cannot read the journal " + path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string text = ss.str();
+  JournalContents c;
+  std::size_t start = 0;
+  bool header = true;
+  while (start < text.size()) {
+    const std::size_t nl = text.find('\n', start);
+    if (nl == std::string::npos) {  // no newline: the write was cut short
+      c.torn = true;
+      break;
+    }
+    nlohmann::json j;
+    try {
+      j = nlohmann::json::parse(text.substr(start, nl - start));
+    } catch (const nlohmann::json::exception&) {
+      if (text.find('\n', nl + 1) != std::string::npos)
+        throw std::runtime_error("journal " + path + " is damaged before its last line (byte " + std::to_string(start) + ")");
+      c.torn = true;
+      break;
+    }
+    if (header) {
+      c.header = std::move(j);
+      header = false;
+    } else {
+      c.records.push_back(std::move(j));
+    }
+    c.whole_bytes = nl + 1;
+    start = nl + 1;
+  }
+  return c;
+}
+
 Journal::Journal(std::string path, const std::string& study_hash) : path_(std::move(path)) {
-  const bool exists = std::filesystem::exists(path_);
-  if (exists) {
-    std::ifstream in(path_, std::ios::binary);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    const std::string text = ss.str();
-    std::size_t start = 0, good_end = 0;
-    bool header = true;
-    while (start < text.size()) {
-      const std::size_t nl = text.find('\n', start);
-      if (nl == std::string::npos) {  // no newline: the write was cut short
-        torn_ = true;
-        break;
-      }
-      nlohmann::json j;
-      try {
-        j = nlohmann::json::parse(text.substr(start, nl - start));
-      } catch (const nlohmann::json::exception&) {
-        if (text.find('\n', nl + 1) != std::string::npos)
-          throw std::runtime_error("journal " + path_ + " is damaged before its last line (byte " + std::to_string(start) + ")");
-        torn_ = true;
-        break;
-      }
-      if (header) {
-        if (!j.contains("study_hash") || j["study_hash"] != study_hash)
-          throw std::runtime_error("journal " + path_ + " belongs to another study (hash " +
-                                   (j.contains("study_hash") ? j["study_hash"].dump() : std::string("none")) +
-                                   ", this study " + study_hash + "): use another --out directory");
-        header = false;
-      } else {
-        records_.push_back(std::move(j));
-      }
-      good_end = nl + 1;
-      start = nl + 1;
-    }
-    if (torn_) std::filesystem::resize_file(path_, good_end);
-    if (header && good_end == 0) {
-      // An empty or torn-header journal: start it afresh.
-      std::filesystem::resize_file(path_, 0);
-    }
+  if (std::filesystem::exists(path_)) {
+    JournalContents c = read_journal(path_);
+    if (c.whole_bytes > 0 && (!c.header.contains("study_hash") || c.header["study_hash"] != study_hash))
+      throw std::runtime_error("journal " + path_ + " belongs to another study (hash " +
+                               (c.header.contains("study_hash") ? c.header["study_hash"].dump() : std::string("none")) +
+                               ", this study " + study_hash + "): use another --out directory");
+    torn_ = c.torn;
+    records_ = std::move(c.records);
+    // Cut a torn last line; an empty or torn-header journal starts afresh.
+    if (torn_ || c.whole_bytes == 0) std::filesystem::resize_file(path_, c.whole_bytes);
   }
   fd_ = ::open(path_.c_str(), O_WRONLY | O_APPEND | O_CREAT | O_CLOEXEC, 0644);
   if (fd_ < 0) throw std::runtime_error("cannot open the journal " + path_ + ": " + std::strerror(errno));

@@ -9,6 +9,16 @@
 
 namespace millopt::io {
 
+// A journal read as it is, without changing it (for reports): the header line, the whole
+// records, the length of the whole lines, and whether a torn last line follows them.
+struct JournalContents {
+  nlohmann::json header;
+  std::vector<nlohmann::json> records;
+  std::size_t whole_bytes = 0;
+  bool torn = false;
+};
+JournalContents read_journal(const std::string& path);
+
 class Journal {
  public:
   // Opens `path` for appending. When it exists, reads it: the header must carry `study_hash`

@@ -21,14 +21,24 @@ bool plot_png(const PlotSpec& spec, const std::string& png) {
   const std::string tmp = png + ".tmp.png";
   g << "set terminal pngcairo size 900,600 noenhanced font ',11'\nset output " << quoted(tmp) << "\n"
     << "set title " << quoted(spec.title) << "\nset xlabel " << quoted(spec.x_label) << "\nset ylabel "
-    << quoted(spec.y_label) << "\nset grid\nset key top left\n";
+    << quoted(spec.y_label) << "\nset grid\nset key below\n";
   if (spec.log_x) g << "set logscale x\n";
   if (spec.log_y) g << "set logscale y\n";
+  if (spec.equal_axes) g << "set size ratio -1\n";
+  if (spec.pad) g << "set offsets graph 0.05, graph 0.05, graph 0.08, graph 0.08\n";
+  if (!spec.colour_label.empty()) g << "set palette rgb 33,13,10\nset cblabel " << quoted(spec.colour_label) << "\n";
   g << "plot ";
   for (std::size_t k = 0; k < spec.series.size(); ++k) {
     const Series& s = spec.series[k];
-    g << (k ? ", " : "") << "'-' using 1:2" << (s.y_error.empty() ? "" : ":3") << " with "
-      << (s.line ? "lines lw 2" : (s.y_error.empty() ? "points pt 7 ps 1.3" : "yerrorbars pt 7 ps 1.3"))
+    const std::string size = " ps " + std::to_string(s.point_size);
+    const std::string columns = s.radius > 0 && !s.colour.empty() ? "1:2:(" + std::to_string(s.radius) + "):3"
+                                : s.y_error.empty() && s.colour.empty() ? "1:2" : "1:2:3";
+    g << (k ? ", " : "") << "'-' using " << columns << " with "
+      << (s.line                              ? "lines lw 2"
+          : s.radius > 0 && !s.colour.empty() ? "circles fill solid noborder lc palette"
+          : !s.colour.empty()                 ? "points pt 7" + size + " lc palette"
+          : s.y_error.empty()                 ? (s.connect ? "linespoints lw 1.5 pt 7" : "points pt 7") + size
+                                              : (s.connect ? "yerrorlines lw 1.5 pt 7" : "yerrorbars pt 7") + size)
       << " title " << quoted(s.title);
   }
   g << "\n";
@@ -36,6 +46,7 @@ bool plot_png(const PlotSpec& spec, const std::string& png) {
     for (std::size_t i = 0; i < s.x.size(); ++i) {
       g << s.x[i] << ' ' << s.y[i];
       if (!s.y_error.empty()) g << ' ' << s.y_error[i];
+      else if (!s.colour.empty()) g << ' ' << s.colour[i];
       g << '\n';
     }
     g << "e\n";

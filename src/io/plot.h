@@ -10,13 +10,41 @@ struct Series {
   std::string title;
   std::vector<double> x, y, y_error;  // y_error empty: no error bars
   bool line = false;                  // true: a line, false: points
+  std::vector<double> colour;         // non-empty: points coloured by this value (palette)
+  double point_size = 1.3;
+  double radius = 0;                  // > 0: filled circles of this radius in x units (balls)
+  bool connect = false;               // points (and error bars) joined by lines
 };
 
 struct PlotSpec {
   std::string title, x_label, y_label;
+  std::string colour_label;  // the palette's label, for coloured series
   bool log_x = false, log_y = false;
+  bool equal_axes = false;   // one unit is as long on both axes (cross-sections)
+  bool pad = false;          // a margin around the data (points at the range ends stay visible)
   std::vector<Series> series;
 };
+
+inline Series point_series(std::string title) {
+  Series s;
+  s.title = std::move(title);
+  return s;
+}
+inline Series line_series(std::string title, std::vector<double> x = {}, std::vector<double> y = {}) {
+  Series s;
+  s.title = std::move(title);
+  s.x = std::move(x);
+  s.y = std::move(y);
+  s.line = true;
+  return s;
+}
+inline PlotSpec plot_spec(std::string title, std::string x_label, std::string y_label) {
+  PlotSpec p;
+  p.title = std::move(title);
+  p.x_label = std::move(x_label);
+  p.y_label = std::move(y_label);
+  return p;
+}
 
 bool gnuplot_available();
 // Writes `png`; returns false (and writes nothing) when gnuplot is missing or fails.

@@ -2,6 +2,7 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <sstream>
 
 #include "io/atomic_file.h"
@@ -13,16 +14,35 @@ SnapshotWriter::SnapshotWriter(std::string directory, double ball_radius)
   std::filesystem::create_directories(dir_);
 }
 
+std::string snapshot_csv(const mill::Snapshot& s, int digits, bool world_frame) {
+  std::ostringstream csv;
+  csv.precision(digits);
+  csv << "# time_s=" << s.time
+      << (world_frame ? " world frame: gravity along -y, z along the pot axis at rest" : " pot frame: z along the pot axis")
+      << "\nball,x_m,y_m,z_m,speed_m_per_s\n";
+  for (std::size_t i = 0; i < s.ball.size(); ++i) {
+    const dem::Vec3 x = world_frame ? dem::Vec3(s.orientation * s.position[i]) : s.position[i];
+    csv << s.ball[i] << ',' << x.x() << ',' << x.y() << ',' << x.z() << ',' << s.speed[i] << '\n';
+  }
+  return csv.str();
+}
+
+std::vector<ChargePoint> read_snapshot_csv(const std::string& path) {
+  std::ifstream in(path);
+  std::vector<ChargePoint> out;
+  std::string line;
+  while (std::getline(in, line)) {
+    ChargePoint p;
+    unsigned long id;
+    if (std::sscanf(line.c_str(), "%lu,%lf,%lf,%lf,%lf", &id, &p.x, &p.y, &p.z, &p.speed) == 5) out.push_back(p);
+  }
+  return out;
+}
+
 void SnapshotWriter::write(const mill::Snapshot& s) {
   char stem[32];
   std::snprintf(stem, sizeof stem, "snapshot_%04zu", written_.size());
-  std::ostringstream csv;
-  csv.precision(9);
-  csv << "# time_s=" << s.time << " pot frame: z along the pot axis\nball,x_m,y_m,z_m,speed_m_per_s\n";
-  for (std::size_t i = 0; i < s.ball.size(); ++i)
-    csv << s.ball[i] << ',' << s.position[i].x() << ',' << s.position[i].y() << ',' << s.position[i].z() << ','
-        << s.speed[i] << '\n';
-  write_file_atomically(dir_ + "/" + stem + ".csv", csv.str());
+  write_file_atomically(dir_ + "/" + stem + ".csv", snapshot_csv(s, 9, false));
 
   std::ostringstream vtp;
   vtp.precision(9);

@@ -8,6 +8,14 @@
 
 namespace millopt::io {
 
+// One snapshot as CSV (ball, x, y, z, speed) with `digits` significant digits, in the pot frame
+// or the world frame (gravity along -y: the view of the paper's Tables 3-4), and read back.
+std::string snapshot_csv(const mill::Snapshot& s, int digits, bool world_frame);
+struct ChargePoint {
+  double x, y, z, speed;
+};
+std::vector<ChargePoint> read_snapshot_csv(const std::string& path);
+
 class SnapshotWriter {
  public:
   SnapshotWriter(std::string directory, double ball_radius);

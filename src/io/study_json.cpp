@@ -10,6 +10,8 @@
 
 namespace millopt::io {
 
+using optimizer::SweepAxis;
+using optimizer::SweepVariable;
 using optimizer::Variable;
 
 namespace {
@@ -47,11 +49,52 @@ double largest(const Variable& v) {
   return v.max;
 }
 
+const SweepAxis* swept(const optimizer::Sweep& s, const std::string& name) {
+  for (const auto& a : s.axes)
+    if (name == optimizer::sweep_variable_name(a.variable)) return &a;
+  return nullptr;
+}
+
+// "sweep": [{"variable": name, "values": [...]}, ...]: one or two axes, values increasing; the
+// first axis is the plots' x, the second their series.
+template <class Rules>
+optimizer::Sweep read_sweep(const JsonNode& n, const Rules& rules, bool has_rocking) {
+  const auto axes = n.elements();
+  if (axes.empty() || axes.size() > 2) n.fail("one or two sweep axes, [{\"variable\": ..., \"values\": [...]}, ...]");
+  optimizer::Sweep sweep;
+  for (const auto& a : axes) {
+    a.expect_object({"variable", "values"});
+    const std::string name = a.at("variable").string(
+        {"ball_diameter", "fin_height", "fill", "speed_fraction", "friction", "motion"});
+    int k = 0;
+    while (name != rules[k].name) ++k;
+    if (swept(sweep, name)) a.at("variable").fail("a variable not swept twice");
+    SweepAxis axis{static_cast<SweepVariable>(k), {}};
+    const auto values = a.at("values").elements();
+    if (values.empty()) a.at("values").fail("at least one value");
+    double previous = -INFINITY;
+    for (const auto& x : values) {
+      if (axis.variable == SweepVariable::motion) {
+        const std::string m = x.string({"tumbling", "rocking"});
+        if (m == "rocking" && !has_rocking) x.fail("\"tumbling\" only: the study's mill has no \"rocking\" section");
+        axis.values.push_back(m == "rocking" ? 1.0 : 0.0);
+      } else {
+        axis.values.push_back(x.number(rules[k].words + ", listed in increasing order",
+                                       [&](double d) { return rules[k].valid(d) && d > previous; }));
+      }
+      if (axis.values.back() <= previous) x.fail("values listed once each, in increasing order");
+      previous = axis.values.back();
+    }
+    sweep.axes.push_back(axis);
+  }
+  return sweep;
+}
+
 }  // namespace
 
 optimizer::Study read_study(const JsonNode& n) {
   n.expect_object({"name", "mill", "balls", "wall", "contact", "powder", "calibration", "variables", "objective",
-                   "constraints", "optimizer", "run"});
+                   "constraints", "optimizer", "sweep", "run"});
   optimizer::Study st;
   mill::MillScene& base = st.space.base;
   const JsonNode name = n.at("name");
@@ -104,21 +147,50 @@ optimizer::Study read_study(const JsonNode& n) {
   }
   if (const auto c = n.find("contact")) read_contact(*c, base);
 
-  // Variables.
+  // Variables: ranges for an optimisation; fixed numbers, beside the swept ones, for a sweep.
+  struct Rule {
+    const char* name;
+    std::string words;
+    std::function<bool(double)> valid;
+  };
+  const std::vector<Rule> rules = {
+      {"ball_diameter", "a ball diameter in m, > 0 and below D/4", [D](double x) { return x > 0 && x < D / 4; }},
+      {"fin_height", "a fin height in m, >= 0 and below D/4", [D](double x) { return x >= 0 && x < D / 4; }},
+      {"fill", "a ball filling J, > 0 and <= 0.6", [](double x) { return x > 0 && x <= 0.6; }},
+      {"speed_fraction", "a fraction of the critical speed, > 0 and <= 3", [](double x) { return x > 0 && x <= 3; }},
+      {"friction", "a friction coefficient >= 0 and <= 10", [](double x) { return x >= 0 && x <= 10; }},
+      {"motion", "", nullptr}};
+  if (const auto sw = n.find("sweep")) {
+    if (n.has("optimizer")) n.at("optimizer").fail("no \"optimizer\" section in a sweep study (run it with millopt sweep)");
+    st.sweep = read_sweep(*sw, rules, base.rocking.has_value());
+  }
   const JsonNode v = n.at("variables");
   v.expect_object({"ball_diameter", "fin_height", "fill", "speed_fraction"});
-  st.space.ball_diameter = read_variable(v.at("ball_diameter"), "a ball diameter in m, > 0 and below D/4",
-                                         [D](double x) { return x > 0 && x < D / 4; }, true);
-  st.space.fin_height = read_variable(v.at("fin_height"), "a fin height in m, >= 0 and below D/4",
-                                      [D](double x) { return x >= 0 && x < D / 4; }, false);
-  st.space.fill = read_variable(v.at("fill"), "a ball filling J, > 0 and <= 0.6", [](double x) { return x > 0 && x <= 0.6; }, false);
-  st.space.speed_fraction = read_variable(v.at("speed_fraction"), "a fraction of the critical speed, > 0 and <= 3",
-                                          [](double x) { return x > 0 && x <= 3; }, false);
+  const auto design_variable = [&](int k, Variable optimizer::DesignSpace::*slot, double optimizer::Design::*field) {
+    const Rule& r = rules[k];
+    Variable& var = st.space.*slot;
+    if (st.sweep) {
+      if (const SweepAxis* axis = swept(*st.sweep, r.name)) {
+        if (v.has(r.name)) v.at(r.name).fail("no value here: \"" + std::string(r.name) + "\" is swept in /sweep");
+        var.values = axis->values;  // for the bounds checks below
+        st.fixed.*field = axis->values.front();
+        return;
+      }
+      var.fixed = v.at(r.name).number(r.words + " (a sweep study fixes every variable it does not sweep)", r.valid);
+    } else {
+      var = read_variable(v.at(r.name), r.words, r.valid, k == 0);
+    }
+    if (var.fixed) st.fixed.*field = *var.fixed;
+  };
+  design_variable(0, &optimizer::DesignSpace::ball_diameter, &optimizer::Design::ball_diameter);
+  design_variable(1, &optimizer::DesignSpace::fin_height, &optimizer::Design::fin_height);
+  design_variable(2, &optimizer::DesignSpace::fill, &optimizer::Design::fill);
+  design_variable(3, &optimizer::DesignSpace::speed_fraction, &optimizer::Design::speed_fraction);
   if (base.pot.fins.count > 0) {
     const double gap = std::numbers::pi * (D - 2 * largest(st.space.fin_height)) / base.pot.fins.count - base.pot.fins.width;
     if (largest(st.space.ball_diameter) >= gap)
-      v.at("ball_diameter").fail("ball diameters smaller than the gap between fins at the largest fin height (" +
-                                 std::to_string(gap) + " m)");
+      (v.has("ball_diameter") ? v.at("ball_diameter") : n.at("sweep"))
+          .fail("ball diameters smaller than the gap between fins at the largest fin height (" + std::to_string(gap) + " m)");
   }
   base.balls.diameter = largest(st.space.ball_diameter);  // for the run settings' skin bound
   if (const auto r = n.find("run")) read_run(*r, base);
@@ -183,7 +255,7 @@ optimizer::Study read_study(const JsonNode& n) {
     st.optimizer.x_tolerance_relative = number_or(*o, "x_tolerance_relative", st.optimizer.x_tolerance_relative,
                                                   "a relative tolerance in (0, 1)", [](double x) { return x > 0 && x < 1; });
   }
-  if (st.space.free_names().empty() && st.space.ball_diameter_choices().size() < 2)
+  if (!st.sweep && st.space.free_names().empty() && st.space.ball_diameter_choices().size() < 2)
     v.fail("at least one variable to vary (a {\"min\", \"max\"} range, or several ball_diameter values)");
   return st;
 }

@@ -141,7 +141,7 @@ MillResult run_specialised(const MillScene& scene, const SnapshotSink& snapshots
       if (snapshots && next_snapshot < scene.snapshot_times.size() &&
           engine.step_count() >= std::lround((t0 + scene.snapshot_times[next_snapshot]) / dt)) {
         const Mat3 q = walls.pose().orientation;
-        Snapshot s{engine.time() - t0, p.id, {}, {}};
+        Snapshot s{engine.time() - t0, p.id, {}, {}, q};
         for (std::size_t i = 0; i < p.size(); ++i) {
           s.position.push_back(q.transpose() * p.position(i));
           s.speed.push_back(p.velocity(i).norm());

@@ -21,6 +21,7 @@ struct Snapshot {
   std::vector<std::uint32_t> ball;    // caller ids
   std::vector<dem::Vec3> position;    // pot frame [m]
   std::vector<double> speed;          // [m/s], world frame
+  Mat3 orientation;                   // pot frame -> world at this time (gravity along world -y)
 };
 using SnapshotSink = std::function<void(const Snapshot&)>;
 

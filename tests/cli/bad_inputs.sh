@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Runs every case of tests/inputs/bad/ through `millopt simulate` (scene-*), `millopt calibrate`
-# (calibration-*) or `millopt optimize` (study-*): each must exit 2, name its file and the expected fragment
+# (calibration-*), `millopt optimize` (study-*) or `millopt sweep` (sweep-*): each must exit 2, name its file and the expected fragment
 # (file: /json/path: message) on stderr, and write nothing.
 set -u
 millopt=$1
@@ -11,8 +11,10 @@ generated=$(mktemp -d)
 trap 'rm -rf "$generated"' EXIT
 truncate -s 100M "$generated/scene-100MB.json"
 echo "bytes, expected at most" > "$generated/scene-100MB.expect"
-for input in "$corpus"/scene-*.json "$generated"/scene-*.json "$corpus"/calibration-*.json "$corpus"/study-*.json; do
-  case $(basename "$input") in scene-*) command=simulate ;; calibration-*) command=calibrate ;; *) command=optimize ;; esac
+for input in "$corpus"/scene-*.json "$generated"/scene-*.json "$corpus"/calibration-*.json "$corpus"/study-*.json "$corpus"/sweep-*.json; do
+  case $(basename "$input") in
+    scene-*) command=simulate ;; calibration-*) command=calibrate ;; sweep-*) command=sweep ;; *) command=optimize ;;
+  esac
   expect_file=${input%.json}.expect
   expected=$(cat "$expect_file")
   out=$(mktemp -d)/never-created
@@ -37,7 +39,8 @@ blocker=$generated/a-file
 touch "$blocker"
 scene=$(dirname "$corpus")/../../studies/lab-mill.json
 study=$(dirname "$corpus")/study-tiny.json
-for run in "simulate $scene" "optimize $study"; do
+sweep_study=$(dirname "$corpus")/sweep-tiny.json
+for run in "simulate $scene" "optimize $study" "sweep $sweep_study"; do
   err=$("$millopt" $run --out "$blocker/out" 2>&1 >/dev/null)
   rc=$?
   if [[ $rc -eq 1 && $err == *"$blocker/out"* ]]; then

@@ -1,0 +1,69 @@
+#include "sweep.h"
+
+#include <cstdio>
+#include <stdexcept>
+
+namespace millopt::optimizer {
+
+const char* sweep_variable_name(SweepVariable v) {
+  switch (v) {
+    case SweepVariable::ball_diameter: return "ball_diameter";
+    case SweepVariable::fin_height: return "fin_height";
+    case SweepVariable::fill: return "fill";
+    case SweepVariable::speed_fraction: return "speed_fraction";
+    case SweepVariable::friction: return "friction";
+    case SweepVariable::motion: return "motion";
+  }
+  return "?";
+}
+
+const char* sweep_variable_unit(SweepVariable v) {
+  switch (v) {
+    case SweepVariable::ball_diameter:
+    case SweepVariable::fin_height: return "m";
+    default: return "-";
+  }
+}
+
+std::string SweepAxis::label(double value) const {
+  if (variable == SweepVariable::motion) return value > 0.5 ? "rocking" : "tumbling";
+  char s[32];
+  std::snprintf(s, sizeof s, "%g", value);
+  return s;
+}
+
+std::vector<std::vector<double>> Sweep::points() const {
+  std::vector<std::vector<double>> out;
+  if (axes.size() == 1) {
+    for (double v : axes[0].values) out.push_back({v});
+  } else if (axes.size() == 2) {
+    for (double outer : axes[1].values)
+      for (double inner : axes[0].values) out.push_back({inner, outer});
+  }
+  return out;
+}
+
+PointScene scene_of_point(const DesignSpace& space, const Design& fixed, const Sweep& sweep,
+                          const std::vector<double>& point) {
+  if (point.size() != sweep.axes.size()) throw std::invalid_argument("sweep point of the wrong size");
+  Design d = fixed;
+  double friction = -1;
+  int motion = -1;
+  for (std::size_t k = 0; k < point.size(); ++k) {
+    const double v = point[k];
+    switch (sweep.axes[k].variable) {
+      case SweepVariable::ball_diameter: d.ball_diameter = v; break;
+      case SweepVariable::fin_height: d.fin_height = v; break;
+      case SweepVariable::fill: d.fill = v; break;
+      case SweepVariable::speed_fraction: d.speed_fraction = v; break;
+      case SweepVariable::friction: friction = v; break;
+      case SweepVariable::motion: motion = v > 0.5 ? 1 : 0; break;
+    }
+  }
+  PointScene p{d, space.scene_of(d)};
+  if (friction >= 0) p.scene.balls.friction = p.scene.wall.friction = friction;
+  if (motion == 0) p.scene.rocking.reset();
+  return p;
+}
+
+}  // namespace millopt::optimizer

@@ -1,0 +1,68 @@
+#!/usr/bin/env bash
+# millopt sweep and millopt report end to end on a tiny study: the CSV, the HTML and Markdown
+# report and every plot file, non-empty; a partial sweep's report says it is partial, and the
+# resumed sweep gives the uninterrupted numbers; reports of an optimisation and a convergence
+# run; the table-only fallback without gnuplot; a directory that holds no run is an error.
+set -euo pipefail
+millopt=$1
+inputs=$2
+results=$3
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+fail() { echo "FAIL: $*"; exit 1; }
+
+"$millopt" sweep "$inputs/sweep-tiny.json" --out "$work/full" > "$work/sweep.log" || fail "sweep exited $?"
+[[ $(wc -l < "$work/full/evaluations.csv") -eq 5 ]] || fail "evaluations.csv does not hold 4 points"
+grep -qi nan "$work/full/evaluations.csv" && fail "NaN in evaluations.csv"
+[[ $(grep -c '^[0-9]*,ok,' "$work/full/evaluations.csv") -eq 4 ]] || fail "not every point ok"
+"$millopt" report "$work/full" > "$work/report.log" || fail "report exited $?"
+grep -q PARTIAL "$work/report.log" && fail "a finished sweep reported as partial"
+for f in report.html report.md; do [[ -s $work/full/$f ]] || fail "$f missing or empty"; done
+for fig in specific_impact_energy power grinding_time specific_energy grinding_curves spectra charge_0 charge_3; do
+  [[ -s $work/full/figures/$fig.png ]] || fail "figure $fig.png missing or empty"
+  grep -q "figures/$fig.png" "$work/full/report.md" || fail "report.md does not show $fig"
+done
+figures=$(ls "$work/full/figures" | wc -l)
+[[ $(grep -o 'data:image/png;base64,' "$work/full/report.html" | wc -l) -eq $figures ]] ||
+  fail "report.html does not embed all $figures figures"
+grep -q 'ILLUSTRATIVE' "$work/full/report.md" || fail "the illustrative calibration is not flagged"
+grep -q 'Study as given' "$work/full/report.md" || fail "the resolved study is missing"
+
+# A sweep cut after two points: the report says so; the resumed sweep matches the full one.
+mkdir "$work/part"
+cp "$work/full/study.resolved.json" "$work/part/"
+head -n 3 "$work/full/journal.jsonl" > "$work/part/journal.jsonl"
+"$millopt" report "$work/part" > "$work/part.log" || fail "report of a partial sweep exited $?"
+grep -q PARTIAL "$work/part.log" || fail "partial sweep not reported as partial"
+grep -q 'PARTIAL RUN: 2 of 4 points' "$work/part/report.md" || fail "report.md does not say 2 of 4 points"
+"$millopt" sweep "$inputs/sweep-tiny.json" --out "$work/part" --resume > /dev/null || fail "resume exited $?"
+cut -d, -f1-20 "$work/full/evaluations.csv" > "$work/a.csv"
+cut -d, -f1-20 "$work/part/evaluations.csv" > "$work/b.csv"
+cmp -s "$work/a.csv" "$work/b.csv" || fail "the resumed sweep differs from the uninterrupted one"
+
+# Reports of the shipped optimisation and convergence runs.
+cp -r "$results/runs/quickstart" "$work/opt"
+"$millopt" report "$work/opt" > /dev/null || fail "optimisation report exited $?"
+for fig in history ew_vs_fin_height time_vs_energy grinding_curves; do
+  [[ -s $work/opt/figures/$fig.png ]] || fail "optimisation figure $fig.png missing"
+done
+cp -r "$results/paper-60L-tumbling/convergence-0.8Nc" "$work/conv"
+"$millopt" report "$work/conv" > /dev/null || fail "convergence report exited $?"
+[[ -s $work/conv/figures/error_vs_wall_time.png ]] || fail "convergence figure missing"
+
+# No gnuplot: tables only, with a note.
+cp -r "$work/part" "$work/noplot"
+rm -rf "$work/noplot/figures"
+PATH=/nonexistent "$millopt" report "$work/noplot" > "$work/noplot.log" || fail "report without gnuplot exited $?"
+grep -q 'gnuplot was not found' "$work/noplot/report.md" || fail "no note about the missing gnuplot"
+[[ -e $work/noplot/figures ]] && fail "figures written without gnuplot"
+
+# A directory that holds no run.
+mkdir "$work/empty"
+set +e
+err=$("$millopt" report "$work/empty" 2>&1 >/dev/null)
+rc=$?
+set -e
+[[ $rc -eq 2 && $err == *"holds no millopt run"* && $err == *"$work/empty"* ]] || fail "empty directory: exit $rc, $err"
+[[ -z $(ls "$work/empty") ]] || fail "report wrote into a directory that holds no run"
+echo "sweep and report: all checks passed"

@@ -1,0 +1,65 @@
+// Sweep points: their order, what each point changes in the scene, and the paper's Table 5
+// ball counts from one ball filling J (equal ball mass across ball sizes).
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "io/study_json.h"
+#include "sweep.h"
+
+namespace millopt::optimizer {
+namespace {
+
+TEST(Sweep, LastAxisOutermostSoAPartialSweepHoldsWholeCurves) {
+  Sweep s;
+  s.axes = {{SweepVariable::fin_height, {0.0, 0.005, 0.01}}, {SweepVariable::speed_fraction, {0.6, 0.8}}};
+  const auto p = s.points();
+  ASSERT_EQ(p.size(), 6u);
+  EXPECT_EQ(p[0], (std::vector<double>{0.0, 0.6}));
+  EXPECT_EQ(p[2], (std::vector<double>{0.01, 0.6}));
+  EXPECT_EQ(p[3], (std::vector<double>{0.0, 0.8}));
+}
+
+TEST(Sweep, FrictionSetsBallAndWallAndMotionDropsTheRocking) {
+  const Study st = io::load_study_file(std::string(MILLOPT_STUDIES_DIR) + "/sweeps/paper-60L-speed-motion.json");
+  ASSERT_TRUE(st.sweep);
+  const auto tumbling = scene_of_point(st.space, st.fixed, *st.sweep, {0.8, 0.0});
+  const auto rocking = scene_of_point(st.space, st.fixed, *st.sweep, {0.8, 1.0});
+  EXPECT_FALSE(tumbling.scene.rocking);
+  ASSERT_TRUE(rocking.scene.rocking);
+  EXPECT_NEAR(rocking.scene.speed_rpm, 0.8 * rocking.scene.critical_speed(), 1e-12);
+  Sweep friction;
+  friction.axes = {{SweepVariable::friction, {0.15, 0.8}}};
+  const auto f = scene_of_point(st.space, st.fixed, friction, {0.15});
+  EXPECT_EQ(f.scene.balls.friction, 0.15);
+  EXPECT_EQ(f.scene.wall.friction, 0.15);
+}
+
+TEST(Sweep, BallSizeSweepReproducesTable5Counts) {
+  const Study st = io::load_study_file(std::string(MILLOPT_STUDIES_DIR) + "/sweeps/paper-60L-ball-size.json");
+  ASSERT_TRUE(st.sweep);
+  const int table5[] = {26560, 7870, 3320, 984};  // 10, 15, 20, 30 mm
+  const auto points = st.sweep->points();
+  ASSERT_EQ(points.size(), 4u);
+  for (std::size_t k = 0; k < 4; ++k) {
+    const auto p = scene_of_point(st.space, st.fixed, *st.sweep, points[k]);
+    EXPECT_NEAR(p.scene.balls.count, table5[k], 0.002 * table5[k]) << points[k][0];
+    EXPECT_NEAR(p.scene.pot.diameter, 0.344, 1e-9);
+    EXPECT_NEAR(p.scene.pot.length, 0.69, 1e-9);
+    EXPECT_EQ(p.scene.powder_mass, 10.2);
+  }
+}
+
+TEST(Sweep, EveryShippedSweepStudyLoads) {
+  int count = 0;
+  for (const auto& e : std::filesystem::directory_iterator(std::string(MILLOPT_STUDIES_DIR) + "/sweeps")) {
+    const Study st = io::load_study_file(e.path().string());
+    ASSERT_TRUE(st.sweep) << e.path();
+    EXPECT_GE(st.sweep->points().size(), 4u) << e.path();
+    ++count;
+  }
+  EXPECT_EQ(count, 5);
+}
+
+}  // namespace
+}  // namespace millopt::optimizer

@@ -1,0 +1,59 @@
+// The report's two renderings: figures embedded as base64 (RFC 4648 test vectors), text escaped
+// for HTML and for Markdown tables, missing figures left out of both.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include <unistd.h>
+
+#include "report/charts.h"
+#include "report/report_document.h"
+
+namespace millopt::report {
+namespace {
+
+std::string temp_dir_with(const std::string& file, const std::string& bytes) {
+  const std::string dir = (std::filesystem::temp_directory_path() / ("millopt-report-" + std::to_string(::getpid()))).string();
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir + "/" + file, std::ios::binary) << bytes;
+  return dir;
+}
+
+TEST(ReportDocument, FiguresAreEmbeddedAsBase64) {
+  for (const auto& [bytes, encoded] : std::vector<std::pair<std::string, std::string>>{
+           {"f", "Zg=="}, {"fo", "Zm8="}, {"foo", "Zm9v"}, {"foob", "Zm9vYg=="}, {"fooba", "Zm9vYmE="}, {"foobar", "Zm9vYmFy"}}) {
+    const std::string dir = temp_dir_with("a.png", bytes);
+    ReportDocument doc("t");
+    doc.figure("a.png", "caption");
+    EXPECT_NE(doc.html(dir).find("data:image/png;base64," + encoded + "\""), std::string::npos) << bytes;
+    EXPECT_NE(doc.markdown(dir).find("![caption](a.png)"), std::string::npos);
+    std::filesystem::remove_all(dir);
+  }
+}
+
+TEST(ReportDocument, MissingFiguresAreLeftOut) {
+  ReportDocument doc("t");
+  doc.figure("nowhere.png", "caption");
+  EXPECT_EQ(doc.html("/nonexistent").find("<img"), std::string::npos);
+  EXPECT_EQ(doc.markdown("/nonexistent").find("nowhere.png"), std::string::npos);
+}
+
+TEST(ReportDocument, TextIsEscaped) {
+  ReportDocument doc("a < b");
+  doc.table({"x | y", "z"}, {{"<td>", "1 & 2"}});
+  const std::string html = doc.html("."), md = doc.markdown(".");
+  EXPECT_NE(html.find("<title>a &lt; b</title>"), std::string::npos);
+  EXPECT_NE(html.find("<td>&lt;td&gt;</td><td>1 &amp; 2</td>"), std::string::npos);
+  EXPECT_NE(md.find("| x \\| y | z |\n|---|---|\n| <td> | 1 & 2 |"), std::string::npos);
+}
+
+TEST(Charts, ValueWithErrorShowsTwoSignificantDigitsOfTheError) {
+  EXPECT_EQ(value_pm(13.5951, 0.0271), "13.595 ± 0.027");
+  EXPECT_EQ(value_pm(158.66, 0.19), "158.66 ± 0.19");
+  EXPECT_EQ(value_pm(11.8, 2.04), "11.8 ± 2.0");
+  EXPECT_EQ(value_pm(9.75, 0.0), "9.75 (one batch: no error estimate)");
+}
+
+}  // namespace
+}  // namespace millopt::report
