@@ -57,3 +57,5 @@ set_tests_properties(cli.sweep_report PROPERTIES LABELS "cli" TIMEOUT 600)
 millopt_add_test(report_test LABELS io
   SOURCES report/report_document_test.cpp
   LIBS millopt_report)
+add_test(NAME cli.write_failure COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/write_failure.sh $<TARGET_FILE:millopt> ${CMAKE_CURRENT_SOURCE_DIR}/inputs)
+set_tests_properties(cli.write_failure PROPERTIES LABELS "cli" TIMEOUT 300)

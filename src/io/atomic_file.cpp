@@ -47,6 +47,12 @@ void prepare_output_directory(const std::string& dir) {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec) throw std::runtime_error("cannot create the output directory " + dir + ": " + ec.message());
+  // A full disk is known before the first evaluation: a run needs room for its journal,
+  // snapshots and results (a few MB for the largest shipped studies).
+  const auto space = std::filesystem::space(dir, ec);
+  if (!ec && space.available < min_free_bytes)
+    throw std::runtime_error("only " + std::to_string(space.available >> 20) + " MB free on the file system of " + dir +
+                             ": a run needs at least " + std::to_string(min_free_bytes >> 20) + " MB");
   const std::string probe = dir + "/.millopt-write-test";
   const int fd = ::open(probe.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd < 0) fail("cannot write in the output directory", dir);

@@ -46,8 +46,10 @@ grinding::GrindingCurve read_curve(const JsonNode& n) {
 
 }  // namespace
 
-CalibrationInput load_calibration_input(const std::string& file) {
-  const JsonNode root = JsonNode::load_file(file);
+CalibrationInput load_calibration_input(const std::string& file) { return read_calibration_input(JsonNode::load_file(file)); }
+
+CalibrationInput read_calibration_input(const JsonNode& root) {
+  const std::string& file = root.file();
   root.expect_object({"form", "limit_ratio", "fit_limit", "illustrative", "source", "experiments"});
   CalibrationInput in;
   in.file = file;
@@ -132,8 +134,9 @@ nlohmann::json kp_relation_json(const grinding::KpRelation& r) {
           {"units", {{"kp", "s^-0.5"}, {"specific_impact_energy", "J/(kg s)"}}}};
 }
 
-Calibration load_calibration(const std::string& file) {
-  const JsonNode root = JsonNode::load_file(file);
+Calibration load_calibration(const std::string& file) { return read_calibration(JsonNode::load_file(file)); }
+
+Calibration read_calibration(const JsonNode& root) {
   Calibration c;
   c.document = root.raw();
   const JsonNode rel = root.at("relation");

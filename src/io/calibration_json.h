@@ -35,6 +35,7 @@ struct CalibrationInput {
 // Reads and checks the whole file (scenes included: inline or a path relative to the file).
 // Grinding curves are checked point by point; each defect is an InputError with its path.
 CalibrationInput load_calibration_input(const std::string& file);
+CalibrationInput read_calibration_input(const JsonNode& root);  // scene paths relative to root.file()
 
 // A fitted calibration, as written to and read from calibration.json.
 struct Calibration {
@@ -45,6 +46,7 @@ struct Calibration {
   nlohmann::json document;  // the whole file as read or written
 };
 Calibration load_calibration(const std::string& file);
+Calibration read_calibration(const JsonNode& root);
 
 nlohmann::json kp_relation_json(const grinding::KpRelation& r);
 

@@ -28,6 +28,7 @@ void write_all(int fd, const std::string& s, const std::string& path) {
 }  // namespace
 
 JournalContents read_journal(const std::string& path) {
+  if (!std::filesystem::is_regular_file(path)) throw std::runtime_error("the journal " + path + " is not a regular file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw std::runtime_error("cannot read the journal " + path);
   std::stringstream ss;

@@ -1,6 +1,7 @@
 #include "io/json_node.h"
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -39,6 +40,10 @@ JsonNode JsonNode::parse(const std::string& text, const std::string& file) {
 }
 
 JsonNode JsonNode::load_file(const std::string& file) {
+  // Only regular files: a device or a pipe (/dev/zero, a FIFO) has no size and may never end.
+  std::error_code ec;
+  if (std::filesystem::exists(file, ec) && !std::filesystem::is_regular_file(file, ec))
+    throw InputError(file, "", "not a regular file, expected a JSON file");
   std::ifstream in(file, std::ios::binary);
   if (!in) throw InputError(file, "", "cannot open the file (does it exist and is it readable?)");
   in.seekg(0, std::ios::end);

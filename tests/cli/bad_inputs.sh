@@ -11,6 +11,8 @@ generated=$(mktemp -d)
 trap 'rm -rf "$generated"' EXIT
 truncate -s 100M "$generated/scene-100MB.json"
 echo "bytes, expected at most" > "$generated/scene-100MB.expect"
+ln -s /dev/zero "$generated/scene-device.json"  # a device never ends: refused, not read
+echo "not a regular file" > "$generated/scene-device.expect"
 for input in "$corpus"/scene-*.json "$generated"/scene-*.json "$corpus"/calibration-*.json "$corpus"/study-*.json "$corpus"/sweep-*.json; do
   case $(basename "$input") in
     scene-*) command=simulate ;; calibration-*) command=calibrate ;; sweep-*) command=sweep ;; *) command=optimize ;;
