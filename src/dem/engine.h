@@ -39,6 +39,9 @@ struct EngineSettings {
   Vec3 gravity = Vec3(0.0, -9.81, 0.0);  // [m/s^2]
   double skin = 0.0;                    // neighbour-list skin [m]; 0 = 0.1 x largest ball diameter
   int threads = 1;                      // logical threads (fixes the summation order)
+  // > 0: z is periodic over [periodic_z_lower, periodic_z_lower + periodic_z) [m] (see
+  // NeighborList); the boundary must then be uniform along z.
+  double periodic_z = 0.0, periodic_z_lower = 0.0;
 };
 
 // Wall time spent in each stage [s], summed over the steps taken.
@@ -54,7 +57,9 @@ class Engine {
          Sink& sink)
       : settings_(checked(settings, particles)), ball_ball_(ball_ball), p_(particles), boundary_(boundary),
         sink_(sink), list_(settings_.skin, settings_.threads), acc_(settings_.threads),
-        clamps_(settings_.threads, 0), max_overlap_(settings_.threads, 0.0), tallies_(settings_.threads) {}
+        clamps_(settings_.threads, 0), max_overlap_(settings_.threads, 0.0), tallies_(settings_.threads) {
+    if (settings_.periodic_z > 0.0) list_.set_periodic_z(settings_.periodic_z, settings_.periodic_z_lower);
+  }
 
   // Advances `steps` steps. Throws NumericalFailure on a non-finite state or a ball that left
   // the boundary; the state is then the one of the failing step.
@@ -175,8 +180,12 @@ class Engine {
     const double t0 = omp_get_wtime();
     boundary_.begin_force_evaluation(time_);
     const int T = settings_.threads;
+    const bool periodic = list_.periodic();
 #pragma omp parallel num_threads(T)
-    for (int t = omp_get_thread_num(); t < T; t += omp_get_num_threads()) pair_forces(t);
+    for (int t = omp_get_thread_num(); t < T; t += omp_get_num_threads()) {
+      if (periodic) pair_forces<true>(t);
+      else pair_forces<false>(t);
+    }
     const double t1 = omp_get_wtime();
     escaped_.assign(T, invalid);
 #pragma omp parallel num_threads(T)
@@ -187,6 +196,8 @@ class Engine {
       if (escaped_[t] != invalid) fail_escaped(escaped_[t]);
   }
 
+  // Periodic: the pair's image shift along z is added (the non-periodic step does not load it).
+  template <bool Periodic>
   void pair_forces(int t) {
     Accumulator& a = acc_[t];
     const std::size_t lo = list_.range_begin(t), hi = list_.range_end(t), span_end = list_.touch_end(t);
@@ -200,7 +211,9 @@ class Engine {
       Vec3 fi = Vec3::Zero(), ti = Vec3::Zero();
       for (std::uint32_t k = list_.begin(i); k < list_.end(i); ++k) {
         const std::uint32_t j = list_.partner[k];
-        const Vec3 d(xi.x() - p_.x[j], xi.y() - p_.y[j], xi.z() - p_.z[j]);
+        double dz = xi.z() - p_.z[j];
+        if constexpr (Periodic) dz += list_.shift_z[k];
+        const Vec3 d(xi.x() - p_.x[j], xi.y() - p_.y[j], dz);
         const double rj = p_.radius[j], rsum = ri + rj, dist2 = d.squaredNorm();
         if (dist2 >= rsum * rsum) {
           if (list_.touching[k]) {

@@ -12,6 +12,13 @@ NeighborList::NeighborList(double skin, int threads) : skin_(skin), threads_(thr
   if (threads < 1) throw std::invalid_argument("thread count must be at least 1");
 }
 
+void NeighborList::set_periodic_z(double period, double lower) {
+  if (!(period > 0.0) || !std::isfinite(period) || !std::isfinite(lower))
+    throw std::invalid_argument("periodic length must be positive and finite, in m");
+  period_ = period;
+  period_lower_ = lower;
+}
+
 double NeighborList::max_displacement(const Particles& p) const {
   if (ref_x_.size() != p.size()) return INFINITY;
   double worst = 0.0;
@@ -32,6 +39,12 @@ bool NeighborList::needs_rebuild(const Particles& p) const { return max_displace
 void NeighborList::sort_into_cells(Particles& p, std::vector<std::uint32_t>& order) {
   const std::size_t n = p.size();
   cell_size_ = 2.0 * p.max_radius() + skin_;
+  if (periodic()) {
+    if (period_ < 3.0 * cell_size_)
+      throw std::invalid_argument("periodic length " + std::to_string(period_) + " m holds fewer than 3 neighbour cells of " +
+                                  std::to_string(cell_size_) + " m");
+    for (std::size_t i = 0; i < n; ++i) p.z[i] -= period_ * std::floor((p.z[i] - period_lower_) / period_);
+  }
   double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
   const std::vector<double>* coord[3] = {&p.x, &p.y, &p.z};
   for (int k = 0; k < 3; ++k)
@@ -40,21 +53,27 @@ void NeighborList::sort_into_cells(Particles& p, std::vector<std::uint32_t>& ord
       hi[k] = std::max(hi[k], (*coord[k])[i]);
     }
   std::size_t total = 1;
+  double inv[3];
   for (int k = 0; k < 3; ++k) {
     origin_[k] = lo[k];
     const double span = hi[k] - lo[k];
     if (!std::isfinite(span)) throw std::runtime_error("non-finite particle position in neighbour search");
     // Cap the grid at 2^21 cells per axis product; a sparse, huge box just gets bigger cells.
     dims_[k] = std::max(1, static_cast<int>(std::min(span / cell_size_, 4096.0)) + 1);
+    inv[k] = 1.0 / cell_size_;
+    if (k == 2 && periodic()) {  // whole cells of at least cell_size_ around the period
+      origin_[k] = period_lower_;
+      dims_[k] = static_cast<int>(std::min(period_ / cell_size_, 4096.0));
+      inv[k] = dims_[k] / period_;
+    }
     total *= static_cast<std::size_t>(dims_[k]);
   }
   if (total > (std::size_t{1} << 24)) throw std::runtime_error("neighbour grid too large: particles spread too far");
-  const double inv = 1.0 / cell_size_;
   cell_of_.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
     int c[3];
     for (int k = 0; k < 3; ++k)
-      c[k] = std::min(dims_[k] - 1, static_cast<int>(((*coord[k])[i] - origin_[k]) * inv));
+      c[k] = std::min(dims_[k] - 1, static_cast<int>(((*coord[k])[i] - origin_[k]) * inv[k]));
     cell_of_[i] = static_cast<std::uint32_t>((c[2] * dims_[1] + c[1]) * dims_[0] + c[0]);
   }
   // Counting sort by cell: stable, so the order is a pure function of the positions.
@@ -73,37 +92,48 @@ void NeighborList::sort_into_cells(Particles& p, std::vector<std::uint32_t>& ord
 void NeighborList::list_pairs(const Particles& p) {
   const std::size_t n = p.size();
   std::vector<std::uint32_t> count(n + 1, 0);
+  const bool wrap = periodic();
+  const double period = period_, half_period = 0.5 * period_;
   auto visit = [&](std::size_t i, auto&& emit) {
     const std::uint32_t c = cell_of_[i];
     const int cx = static_cast<int>(c % dims_[0]);
     const int cy = static_cast<int>((c / dims_[0]) % dims_[1]);
     const int cz = static_cast<int>(c / (dims_[0] * dims_[1]));
-    for (int z = std::max(0, cz - 1); z <= std::min(dims_[2] - 1, cz + 1); ++z)
+    // Periodic: the three layers cz-1, cz, cz+1 modulo dims (distinct: dims >= 3).
+    const int z_first = wrap ? cz - 1 : std::max(0, cz - 1), z_last = wrap ? cz + 1 : std::min(dims_[2] - 1, cz + 1);
+    for (int zl = z_first; zl <= z_last; ++zl)
       for (int y = std::max(0, cy - 1); y <= std::min(dims_[1] - 1, cy + 1); ++y) {
+        const int z = wrap ? (zl + dims_[2]) % dims_[2] : zl;
         const std::size_t row = (static_cast<std::size_t>(z) * dims_[1] + y) * dims_[0];
         const std::size_t first = row + std::max(0, cx - 1), last = row + std::min(dims_[0] - 1, cx + 1);
         // Cells of one row are contiguous, and so are their particles.
         for (std::uint32_t j = std::max<std::uint32_t>(cell_start_[first], static_cast<std::uint32_t>(i + 1));
              j < cell_start_[last + 1]; ++j) {
-          const double dx = p.x[i] - p.x[j], dy = p.y[i] - p.y[j], dz = p.z[i] - p.z[j];
+          const double dx = p.x[i] - p.x[j], dy = p.y[i] - p.y[j], dz_raw = p.z[i] - p.z[j];
+          const double shift = !wrap ? 0.0 : dz_raw > half_period ? -period : dz_raw < -half_period ? period : 0.0;
+          const double dz = dz_raw + shift;
           const double cut = p.radius[i] + p.radius[j] + skin_;
-          if (dx * dx + dy * dy + dz * dz < cut * cut) emit(j);
+          if (dx * dx + dy * dy + dz * dz < cut * cut) emit(j, shift);
         }
       }
   };
 #pragma omp parallel for schedule(static) num_threads(threads_)
   for (std::size_t i = 0; i < n; ++i) {
     std::uint32_t k = 0;
-    visit(i, [&](std::uint32_t) { ++k; });
+    visit(i, [&](std::uint32_t, double) { ++k; });
     count[i + 1] = k;
   }
   offsets_.assign(n + 1, 0);
   for (std::size_t i = 0; i < n; ++i) offsets_[i + 1] = offsets_[i] + count[i + 1];
   partner.resize(offsets_[n]);
+  shift_z.assign(wrap ? offsets_[n] : 0, 0.0);
 #pragma omp parallel for schedule(static) num_threads(threads_)
   for (std::size_t i = 0; i < n; ++i) {
     std::uint32_t k = offsets_[i];
-    visit(i, [&](std::uint32_t j) { partner[k++] = j; });
+    visit(i, [&](std::uint32_t j, double shift) {
+      if (wrap) shift_z[k] = shift;
+      partner[k++] = j;
+    });
   }
 }
 

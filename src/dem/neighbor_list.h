@@ -9,6 +9,11 @@
 // The tangential spring of each pair lives in flat arrays aligned with the list (LAMMPS' layout),
 // with a `touching` flag whose 0 -> 1 transition is the onset of a collision. A rebuild carries
 // the springs of touching pairs over to the new list and order.
+//
+// Optionally the z axis is periodic (a slice of a long tumbling pot): each build wraps the
+// positions into [z0, z0 + period), the grid wraps along z, and each pair stores the image shift
+// that brings j next to i (z_i - z_j + shift_z is the minimum-image separation until the next
+// build: positions are wrapped only at builds, so the shift stays valid between them).
 #include <cstdint>
 #include <functional>
 #include <vector>
@@ -22,6 +27,11 @@ class NeighborList {
   // skin [m] > 0. threads >= 1: the pair loop is split into that many contiguous ranges of
   // roughly equal pair count.
   NeighborList(double skin, int threads);
+
+  // Makes z periodic with this period [m] and lower bound; the period must hold at least three
+  // cells (2 x largest radius + skin each), checked at the next build.
+  void set_periodic_z(double period, double lower);
+  bool periodic() const { return period_ > 0.0; }
 
   double skin() const { return skin_; }
   int threads() const { return threads_; }
@@ -51,6 +61,7 @@ class NeighborList {
   std::vector<std::uint32_t> partner;            // j of each pair
   std::vector<double> spring_x, spring_y, spring_z;  // tangential displacement [m]
   std::vector<std::uint8_t> touching;            // 1 while the pair is in contact
+  std::vector<double> shift_z;                   // periodic z only: image shift of each pair [m]
 
  private:
   void sort_into_cells(Particles& p, std::vector<std::uint32_t>& order);
@@ -59,6 +70,7 @@ class NeighborList {
 
   double skin_;
   int threads_;
+  double period_ = 0.0, period_lower_ = 0.0;
   long builds_ = 0;
   std::vector<std::uint32_t> offsets_;
   std::vector<double> ref_x_, ref_y_, ref_z_;

@@ -13,7 +13,8 @@ nlohmann::json rungs_json(const std::vector<mill::Rung>& rungs) {
                  {"specific_impact_energy_stderr", g.specific_impact_energy.stderr_}, {"power", g.power.mean},
                  {"power_stderr", g.power.stderr_}, {"wall_time", g.wall_time}, {"energy_deviation", g.energy_deviation},
                  {"power_deviation", g.power_deviation}, {"energy_relative_error", g.energy_relative_error},
-                 {"power_relative_error", g.power_relative_error}, {"reference", g.reference}});
+                 {"power_relative_error", g.power_relative_error}, {"reference", g.reference},
+                 {"periodic_slice", g.periodic_slice}});
   return a;
 }
 
@@ -35,6 +36,7 @@ std::vector<mill::Rung> read_rungs(const JsonNode& rungs) {
     rung.energy_relative_error = j.at("energy_relative_error").get<double>();
     rung.power_relative_error = j.at("power_relative_error").get<double>();
     rung.reference = j.at("reference").get<bool>();
+    rung.periodic_slice = j.value("periodic_slice", 0.0);  // tables written before the slice axis have none
     out.push_back(rung);
   } catch (const nlohmann::json::exception& e) {
     g.fail(std::string("a rung as millopt convergence writes it (") + e.what() + ")");

@@ -8,6 +8,7 @@
 #include "dem/contact_params.h"
 #include "io/convergence_json.h"
 #include "mill/convergence.h"
+#include "mill/mill_run.h"
 #include "mill/filling.h"
 #include "mill/stability.h"
 
@@ -162,13 +163,14 @@ void read_target_error(const JsonNode& r, mill::RunSettings& run) {
   run.time_step_factor = f->time_step_factor;
   run.warmup_revolutions = f->warmup_revolutions;
   run.sample_revolutions = f->sample_revolutions;
+  run.periodic_slice = f->periodic_slice;
 }
 
 }  // namespace
 
 void read_run(const JsonNode& r, MillScene& s) {
   r.expect_object({"time_step", "settle_time", "warmup_revolutions", "sample_revolutions", "seed", "threads",
-                   "impact_speed", "neighbour_skin", "target_relative_error", "convergence"});
+                   "impact_speed", "neighbour_skin", "target_relative_error", "convergence", "periodic_slice"});
   if (r.has("convergence") && !r.has("target_relative_error"))
     r.at("convergence").fail("run.convergence only together with run.target_relative_error");
   auto& run = s.run;
@@ -194,6 +196,13 @@ void read_run(const JsonNode& r, MillScene& s) {
   run.neighbour_skin = number_or(r, "neighbour_skin", run.neighbour_skin, "a skin in m, >= 0 and <= the ball radius",
                                  [radius](double v) { return v >= 0 && v <= radius; });
   if (r.has("target_relative_error")) read_target_error(r, run);
+  if (const auto sl = r.find("periodic_slice")) {
+    if (s.rocking) sl->fail("no periodic slice for a rocking mill (its axis swings): leave run.periodic_slice out");
+    const double shortest = mill::min_slice_diameters * s.balls.diameter, L = s.pot.length;
+    run.periodic_slice = sl->number("a periodic slice length in m, at least " + std::to_string(shortest) + " (7 ball diameters)" +
+                                        (L > 0 ? " and at most the pot length " + std::to_string(L) : std::string()),
+                                    [&](double v) { return v >= shortest && (L <= 0 || v <= L); });
+  }
 }
 
 // "auto" takes the step analyse_stability suggests; an explicit step must respect the limit.
@@ -285,6 +294,7 @@ nlohmann::json scene_to_json(const MillScene& s) {
                {"seed", s.run.seed}, {"threads", s.run.threads},
                {"impact_speed", s.run.impact_speed == mill::ImpactSpeed::full ? "full" : "normal"},
                {"neighbour_skin", s.run.neighbour_skin}}}};
+  if (s.run.periodic_slice > 0) out["run"]["periodic_slice"] = s.run.periodic_slice;
   if (!s.snapshot_times.empty()) out["output"] = {{"snapshot_times", s.snapshot_times}};
   return out;
 }

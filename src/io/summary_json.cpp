@@ -70,7 +70,7 @@ json summary_json(const mill::MillScene& scene, const mill::MillResult& r) {
                                                {"residual", e.residual()},
                                                {"relative_error", e.relative_error()}}}};
   const double stepping = r.stage_times.total() > 0 ? r.stage_times.total() : 1.0;
-  return {
+  json out = {
       {"units", {{"specific_impact_energy", "J/(kg s)"}, {"power", "W"}, {"energy", "J"}, {"time", "s"},
                  {"collision_rate", "1/s"}}},
       {"specific_impact_energy", r.specific_impact_energy.mean},
@@ -115,6 +115,12 @@ json summary_json(const mill::MillScene& scene, const mill::MillResult& r) {
       {"stability", stability},
       {"scene", scene_to_json(scene)},
       {"provenance", provenance_json(scene.run.threads, scene.run.seed)}};
+  if (scene.run.periodic_slice > 0)
+    out["periodic_slice"] = {{"length", scene.run.periodic_slice}, {"balls_simulated", r.simulated_balls},
+                             {"power_scale_to_whole_pot", r.slice_scale},
+                             {"note", "E_W is per kg of the slice's powder; power scaled to the whole pot; "
+                                      "collisions, spectrum and energy balance are the slice's"}};
+  return out;
 }
 
 json failure_json(const mill::MillScene& scene, const dem::FailureReport& f) {

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <tuple>
 
 namespace millopt::mill {
 
@@ -56,6 +57,21 @@ MillScene sampling_run_scene(MillScene s, double auto_time_step) {
   return s;
 }
 
+std::vector<double> ladder_slices(const MillScene& scene) {
+  std::vector<double> out;
+  if (scene.rocking && scene.rocking->amplitude > 0.0) return out;
+  for (double n : ladder_slice_diameters)
+    if (n * scene.balls.diameter < scene.pot.length) out.push_back(n * scene.balls.diameter);
+  return out;
+}
+
+MillScene slice_run_scene(MillScene s, double auto_time_step, double slice) {
+  s = time_step_run_scene(std::move(s), auto_time_step);
+  s.run.time_step_auto = true;
+  s.run.periodic_slice = slice;
+  return s;
+}
+
 MillScene time_step_run_scene(MillScene s, double time_step) {
   s.run.time_step = time_step;
   s.run.time_step_auto = false;
@@ -67,7 +83,8 @@ MillScene time_step_run_scene(MillScene s, double time_step) {
 }
 
 std::vector<Rung> ladder(const MillResult& sampling, double auto_dt,
-                         const std::vector<std::pair<double, MillResult>>& time_step_runs) {
+                         const std::vector<std::pair<double, MillResult>>& time_step_runs,
+                         const std::vector<std::pair<double, MillResult>>& slice_runs) {
   std::vector<Rung> sampled;
   for (int w : ladder_warmups)
     for (int n : ladder_samples) sampled.push_back(cut(sampling, w, n, static_cast<std::size_t>(w), auto_dt, 1.0, "sampling"));
@@ -82,21 +99,48 @@ std::vector<Rung> ladder(const MillResult& sampling, double auto_dt,
   finest->reference = true;
   deviations(steps, *finest);
   sampled.insert(sampled.end(), steps.begin(), steps.end());
+
+  if (!slice_runs.empty()) {
+    std::vector<Rung> slices{cut(sampling, 1, 2, 1, auto_dt, 1.0, "slice")};
+    slices.front().reference = true;
+    for (const auto& [length, r] : slice_runs) {
+      slices.push_back(cut(r, 1, 2, 0, auto_dt, 1.0, "slice"));
+      slices.back().periodic_slice = length;
+    }
+    deviations(slices, slices.front());
+    sampled.insert(sampled.end(), slices.begin(), slices.end());
+  }
   return sampled;
 }
 
+namespace {
+// The deviation of a rung from its axis reference, relative (the reference itself: 0).
+double deviation_error(const Rung& g) {
+  if (g.reference) return 0.0;
+  return std::max(std::abs(g.energy_deviation) / std::abs(g.specific_impact_energy.mean - g.energy_deviation),
+                  std::abs(g.power_deviation) / std::abs(g.power.mean - g.power_deviation));
+}
+}  // namespace
+
 std::optional<Fidelity> cheapest_meeting(const std::vector<Rung>& rungs, double target) {
+  // The slice axis: (length, error, cost relative to the whole pot); the whole pot when absent.
+  std::vector<std::tuple<double, double, double>> slices{{0.0, 0.0, 1.0}};
+  const auto whole = std::find_if(rungs.begin(), rungs.end(), [](const Rung& g) { return g.axis == "slice" && g.reference; });
+  for (const Rung& g : rungs)
+    if (g.axis == "slice" && !g.reference && whole != rungs.end() && whole->wall_time > 0)
+      slices.emplace_back(g.periodic_slice, deviation_error(g), g.wall_time / whole->wall_time);
   std::optional<Fidelity> best;
   for (const Rung& dt : rungs) {
     if (dt.axis != "time_step") continue;
-    const double e_dt = dt.reference ? 0.0 : std::max(std::abs(dt.energy_deviation) / std::abs(dt.specific_impact_energy.mean - dt.energy_deviation),
-                                                      std::abs(dt.power_deviation) / std::abs(dt.power.mean - dt.power_deviation));
-    for (const Rung& s : rungs) {
-      if (s.axis != "sampling" || s.sample_revolutions < 2) continue;
-      const Fidelity f{dt.time_step_factor, s.warmup_revolutions, s.sample_revolutions,
-                       std::hypot(s.relative_error(), e_dt), s.wall_time / dt.time_step_factor};
-      if (f.relative_error <= target && (!best || f.wall_time < best->wall_time)) best = f;
-    }
+    for (const auto& [slice, e_slice, cost] : slices)
+      for (const Rung& s : rungs) {
+        if (s.axis != "sampling" || s.sample_revolutions < 2) continue;
+        const Fidelity f{dt.time_step_factor, slice, s.warmup_revolutions, s.sample_revolutions,
+                         std::sqrt(s.relative_error() * s.relative_error() + deviation_error(dt) * deviation_error(dt) +
+                                   e_slice * e_slice),
+                         s.wall_time / dt.time_step_factor * cost};
+        if (f.relative_error <= target && (!best || f.wall_time < best->wall_time)) best = f;
+      }
   }
   return best;
 }

@@ -108,6 +108,10 @@ MillResult run_specialised(const MillScene& scene, const SnapshotSink& snapshots
   es.gravity = Vec3(0, -standard_gravity, 0);
   es.skin = run.neighbour_skin;
   es.threads = run.threads;
+  if (scene.pot.periodic) {
+    es.periodic_z = scene.pot.length;
+    es.periodic_z_lower = -0.5 * scene.pot.length;
+  }
   dem::Engine<Law, PotWalls<HasFins, HasRocking>, ImpactLedger> engine(es, ball_ball, p, walls, ledger);
 
   MillResult result;
@@ -228,12 +232,47 @@ Runner pick(bool fins, bool rocking) {
 
 }  // namespace
 
+MillScene periodic_slice_of(const MillScene& scene) {
+  const double slice = scene.run.periodic_slice;
+  if (scene.rocking && scene.rocking->amplitude > 0.0)
+    throw std::invalid_argument("run.periodic_slice is for tumbling mills: a rocking pot's axis swings");
+  if (slice > scene.pot.length)
+    throw std::invalid_argument("run.periodic_slice " + std::to_string(slice) + " m is longer than the pot (" +
+                                std::to_string(scene.pot.length) + " m)");
+  if (slice < min_slice_diameters * scene.balls.diameter)
+    throw std::invalid_argument("run.periodic_slice " + std::to_string(slice) + " m is shorter than " +
+                                std::to_string(static_cast<int>(min_slice_diameters)) + " ball diameters");
+  MillScene s = scene;
+  s.pot.length = slice;
+  s.pot.periodic = true;
+  s.balls.count = std::max(1, static_cast<int>(std::lround(scene.balls.count * slice / scene.pot.length)));
+  s.powder_mass = scene.powder_mass * s.balls.count / scene.balls.count;
+  s.run.periodic_slice = 0.0;
+  return s;
+}
+
 MillResult run_mill(const MillScene& scene, const SnapshotSink& snapshots) {
+  if (scene.run.periodic_slice > 0.0) {
+    const MillScene slice = periodic_slice_of(scene);
+    MillResult r = run_mill(slice, snapshots);
+    r.slice_scale = static_cast<double>(scene.balls.count) / slice.balls.count;
+    for (Estimate* e : {&r.power, &r.swing_power}) {
+      e->mean *= r.slice_scale;
+      e->stderr_ *= r.slice_scale;
+    }
+    for (auto& b : r.batches) {
+      b.power *= r.slice_scale;
+      b.swing_power *= r.slice_scale;
+    }
+    return r;
+  }
   const bool fins = scene.pot.fins.present();
   const bool rocking = scene.rocking.has_value() && scene.rocking->amplitude > 0.0;
   const Runner runner = scene.law == dem::ContactLaw::linear_voigt ? pick<dem::LinearVoigt>(fins, rocking)
                                                                     : pick<dem::HertzMindlin>(fins, rocking);
-  return runner(scene, snapshots);
+  MillResult r = runner(scene, snapshots);
+  r.simulated_balls = scene.balls.count;
+  return r;
 }
 
 }  // namespace millopt::mill

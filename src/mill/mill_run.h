@@ -85,6 +85,8 @@ struct MillResult {
   EnergyBalance energy_balance;            // over the sampled window
   long tensile_clamps = 0;
   double contacts_per_ball = 0.0;          // at the end of the run
+  int simulated_balls = 0;                 // the slice's balls when run.periodic_slice > 0
+  double slice_scale = 1.0;                // whole-pot balls / simulated balls (power is scaled by it)
   std::vector<std::string> warnings;
 };
 
@@ -93,6 +95,18 @@ Estimate batch_mean(std::span<const BatchRecord> batches, double BatchRecord::*f
 
 // Runs the scene (validated by the caller). Throws dem::NumericalFailure on a blow-up and
 // ChargeDoesNotFit (filling.h) when the balls cannot be placed.
+//
+// With run.periodic_slice > 0 it simulates a slice of that length, periodic along the axis: the
+// slice holds round(count x slice / L) balls and the matching share of the powder, so E_W (per
+// kg of powder) needs no scaling, and the power is scaled by count / slice balls. The end plates'
+// collisions are left out: the slice stands for the middle of the pot (the convergence ladder
+// measures the difference). Collision counts and spectra are those of the slice. Throws
+// std::invalid_argument for a slice on a rocking mill, one longer than the pot, or one shorter
+// than 7 ball diameters (3 neighbour cells).
 MillResult run_mill(const MillScene& scene, const SnapshotSink& snapshots = nullptr);
+
+inline constexpr double min_slice_diameters = 7.0;
+// The scene a periodic-slice run simulates (see above).
+MillScene periodic_slice_of(const MillScene& scene);
 
 }  // namespace millopt::mill

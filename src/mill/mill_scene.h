@@ -40,6 +40,10 @@ struct RunSettings {
   // speed as impact speed and dominate E_W (see README).
   ImpactSpeed impact_speed = ImpactSpeed::normal;
   double neighbour_skin = 0.0;      // [m]; 0 = 0.2 x ball radius
+  // > 0: simulate a periodic axial slice of this length [m] instead of the whole pot (tumbling
+  // mills only): the slice holds its share of the balls and powder, has no end plates, and the
+  // power is scaled back to the whole pot. See run_mill.
+  double periodic_slice = 0.0;
   // Length of one sampling batch in revolutions (not a scene key: short probes and tests use
   // it); a rocking mill's batches are swing periods regardless.
   double batch_revolutions = 1.0;

@@ -20,6 +20,9 @@ struct PotGeometry {
   double diameter = 0.0;  // inner D [m]
   double length = 0.0;    // inner L [m]
   Fins fins;
+  // No end plates: the pot repeats along z with period `length` (a periodic slice standing for
+  // the middle of a long tumbling pot).
+  bool periodic = false;
 
   double radius() const { return 0.5 * diameter; }
   // Volume inside the pot, fins excluded [m^3].

@@ -90,10 +90,10 @@ class PotWalls {
     // Shell.
     if (dem::cylinder_inside_contact(c, r, R, sc)) apply(sc, base, ContactKind::ball_wall);
     else history_.release(base);
-    // End plates.
-    if (dem::plane_contact(c, r, Vec3::UnitZ(), -half_length, sc)) apply(sc, base + 1, ContactKind::ball_wall);
+    // End plates (none in a periodic slice).
+    if (!pot_.periodic && dem::plane_contact(c, r, Vec3::UnitZ(), -half_length, sc)) apply(sc, base + 1, ContactKind::ball_wall);
     else history_.release(base + 1);
-    if (dem::plane_contact(c, r, -Vec3::UnitZ(), -half_length, sc)) apply(sc, base + 2, ContactKind::ball_wall);
+    if (!pot_.periodic && dem::plane_contact(c, r, -Vec3::UnitZ(), -half_length, sc)) apply(sc, base + 2, ContactKind::ball_wall);
     else history_.release(base + 2);
     // Fins: boxes in each fin's own frame (u radial, s tangential, z axial), reaching into the
     // shell so that only their inner face, sides, edges and corners can be touched.
@@ -102,7 +102,8 @@ class PotWalls {
       const double reach = R - pot_.fins.height - r;
       const bool near_fins = reach <= 0.0 || rho2 > reach * reach;
       const double hw = 0.5 * pot_.fins.width;
-      const Vec3 lo(R - pot_.fins.height, -hw, -half_length), hi(R + pot_.fins.width, hw, half_length);
+      const double fin_end = pot_.periodic ? 1e9 : half_length;  // a periodic slice's fins never end
+      const Vec3 lo(R - pot_.fins.height, -hw, -fin_end), hi(R + pot_.fins.width, hw, fin_end);
       for (int k = 0; k < static_cast<int>(fin_cos_.size()); ++k) {
         const std::size_t slot = base + first_fin_slot + k;
         const double cs = fin_cos_[k], sn = fin_sin_[k];

@@ -1,11 +1,12 @@
 #!/usr/bin/env bash
-# millopt convergence on a tiny scene: every output, a full ladder, a fidelity per target.
+# millopt convergence on a tiny scene: every output, a full ladder (with one periodic slice: the
+# pot is just longer than 8 ball diameters), a fidelity per target.
 set -uo pipefail
 millopt=$1
 source "$(dirname "$0")/check.sh"
 cat > "$work/tiny.json" <<'JSON'
-{"mill": {"diameter": 0.08, "length": 0.03, "speed": {"fraction_of_critical": 0.8}},
- "balls": {"diameter": 0.008, "count": 12, "youngs_modulus": 5e7},
+{"mill": {"diameter": 0.08, "length": 0.07, "speed": {"fraction_of_critical": 0.8}},
+ "balls": {"diameter": 0.008, "count": 28, "youngs_modulus": 5e7},
  "wall": {"youngs_modulus": 5e7},
  "powder": {"mass": 0.05},
  "run": {"time_step": "auto", "settle_time": 0.05}}
@@ -16,7 +17,8 @@ check "convergence exits 0 (got $rc: $(tail -2 "$work/log"))" '[[ $rc -eq 0 ]]'
 for f in convergence.csv convergence.md convergence.json; do
   check "$f written" "[[ -s $work/out/$f ]]"
 done
-check "15 rungs in the CSV" '[[ $(($(wc -l < "$work/out/convergence.csv") - 1)) -eq 15 ]]'
+check "17 rungs in the CSV" '[[ $(($(wc -l < "$work/out/convergence.csv") - 1)) -eq 17 ]]'
+check "a slice rung of 64 mm" "grep -q '^slice,[^,]*,1,0.064,' '$work/out/convergence.csv'"
 check "ladder complete" "python3 -c 'import json,sys; j=json.load(open(\"$work/out/convergence.json\")); sys.exit(0 if j[\"complete\"] else 1)'"
 check "every number finite" "! grep -qiE 'nan|inf' '$work/out/convergence.csv'"
 check "Markdown table has the target section" "grep -q 'Cheapest fidelity' '$work/out/convergence.md'"

@@ -62,3 +62,78 @@ TEST(NeighborList, SkinNeverMissesAContactInADenseFallingBed) {
 
 }  // namespace
 }  // namespace millopt::dem
+
+namespace millopt::dem {
+namespace {
+
+// A periodic z axis: every pair within the cut-off by the minimum image is listed once, with
+// the shift that makes it the minimum image.
+TEST(NeighborList, PeriodicZListsMinimumImagePairs) {
+  Particles p = testing::random_bed(400, 0.14, 11);
+  const double period = 0.14, lower = -0.07, skin = 0.002;
+  NeighborList list(skin, 2);
+  list.set_periodic_z(period, lower);
+  list.build(p, nullptr);
+  std::size_t brute = 0, across = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    EXPECT_GE(p.z[i], lower);
+    EXPECT_LT(p.z[i], lower + period);
+    for (std::size_t j = i + 1; j < p.size(); ++j) {
+      double dz = p.z[i] - p.z[j];
+      dz -= period * std::round(dz / period);
+      const double dx = p.x[i] - p.x[j], dy = p.y[i] - p.y[j], cut = p.radius[i] + p.radius[j] + skin;
+      if (dx * dx + dy * dy + dz * dz >= cut * cut) continue;
+      ++brute;
+      int found = 0;
+      for (auto k = list.begin(i); k < list.end(i); ++k)
+        if (list.partner[k] == j) {
+          ++found;
+          EXPECT_NEAR(p.z[i] - p.z[j] + list.shift_z[k], dz, 1e-12);
+          across += list.shift_z[k] != 0.0;
+        }
+      EXPECT_EQ(found, 1) << i << " " << j;
+    }
+  }
+  EXPECT_EQ(list.pair_count(), brute);
+  EXPECT_GT(across, 10u) << "pairs across the seam must be tested";
+}
+
+TEST(NeighborList, PeriodicLengthBelowThreeCellsIsRefused) {
+  Particles p = testing::random_bed(50, 0.14, 3);
+  NeighborList list(0.002, 1);
+  list.set_periodic_z(2.5 * (2 * testing::ball_radius + 0.002), 0.0);
+  EXPECT_THROW(list.build(p, nullptr), std::invalid_argument);
+}
+
+// A head-on collision across the seam gives the velocities of the same collision in free space.
+TEST(NeighborList, CollisionAcrossThePeriodicSeamMatchesFreeSpace) {
+  const ContactParams c = make_contact_params(testing::table1_material(), testing::table1_material(), 0.8, 0.3);
+  const double r = testing::ball_radius, period = 0.1;
+  const auto run = [&](bool periodic) {
+    Particles p;
+    // Free space: the pair straddles z = 0.05; periodic: the same pair, one ball wrapped by a period.
+    p.set_velocity(p.add_sphere(Vec3(0, 0, 0.05 - 1.2 * r), r, testing::table1_density), Vec3(0, 0, 0.5));
+    p.set_velocity(p.add_sphere(Vec3(0.001, 0, 0.05 + 1.2 * r - (periodic ? period : 0.0)), r, testing::table1_density),
+                   Vec3(0, 0, -0.5));
+    PlaneWalls walls({}, c, p.size());
+    NullImpactSink sink;
+    EngineSettings s;
+    s.time_step = 2e-6;
+    s.gravity = Vec3::Zero();
+    if (periodic) {
+      s.periodic_z = period;
+      s.periodic_z_lower = -0.05;
+    }
+    Engine<LinearVoigt, PlaneWalls, NullImpactSink> engine(s, c, p, walls, sink);
+    engine.run(4000);
+    std::vector<Vec3> v(2);
+    for (std::size_t i = 0; i < 2; ++i) v[p.id[i]] = p.velocity(i);
+    return v;
+  };
+  const auto free = run(false), wrapped = run(true);
+  EXPECT_LT(free[0].z(), 0.0) << "the balls must have collided";
+  for (int b = 0; b < 2; ++b) EXPECT_NEAR((free[b] - wrapped[b]).norm(), 0.0, 1e-9) << b;
+}
+
+}  // namespace
+}  // namespace millopt::dem
