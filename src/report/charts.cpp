@@ -38,7 +38,7 @@ std::string Figures::draw(const std::string& name, const io::PlotSpec& spec) {
 
 io::PlotSpec quantity_plot(const Records& records, const std::function<double(const nlohmann::json&)>& x,
                            const std::function<std::string(const nlohmann::json&)>& group, const std::string& key,
-                           const std::string& error_key, double scale) {
+                           const std::string& error_key, double scale, bool connect) {
   io::PlotSpec spec;
   spec.pad = true;
   for (const auto& r : records) {
@@ -48,7 +48,7 @@ io::PlotSpec quantity_plot(const Records& records, const std::function<double(co
     if (s == spec.series.end()) {
       spec.series.push_back(io::point_series(g));
       s = spec.series.end() - 1;
-      s->connect = true;
+      s->connect = connect;
     }
     s->x.push_back(x(r));
     s->y.push_back(r[key].get<double>() * scale);

@@ -30,10 +30,11 @@ class Figures {
 };
 
 // A quantity of the records with its error bars against `x` (record -> x value), one series per
-// group (record -> group name, in first-seen order). Failed records are left out.
+// group (record -> group name, in first-seen order), its points joined in record order when
+// `connect` (a sweep's curves; not an optimiser's scatter). Failed records are left out.
 io::PlotSpec quantity_plot(const Records& records, const std::function<double(const nlohmann::json&)>& x,
                            const std::function<std::string(const nlohmann::json&)>& group, const std::string& key,
-                           const std::string& error_key, double scale);
+                           const std::string& error_key, double scale, bool connect);
 
 // Eq. 12 D50(t) curves of the given records, D50 in um against hours.
 io::PlotSpec grinding_curves(const Records& best, const std::vector<std::string>& names, double initial_d50,

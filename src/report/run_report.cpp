@@ -197,7 +197,7 @@ ReportResult sweep_report(const std::string& dir, ReportDocument& doc, Figures& 
   doc.heading("Specific impact energy and power");
   const auto plot = [&](const std::string& name, const std::string& key, const std::string& err, double scale,
                         const std::string& title, const std::string& y_label) {
-    io::PlotSpec spec = quantity_plot(records, x_of, group_of, key, err, scale);
+    io::PlotSpec spec = quantity_plot(records, x_of, group_of, key, err, scale, true);
     spec.title = title;
     spec.x_label = x_title;
     spec.y_label = y_label;
@@ -277,19 +277,23 @@ ReportResult optimisation_report(const std::string& dir, ReportDocument& doc, Fi
   }
   history.series = {each, so_far};
   doc.figure(fig.draw("history", history), "Objective of each evaluation and the best feasible value so far");
-  doc.heading("Ball-size and fin-height trade-offs");
-  const auto design_x = [](const char* key, double scale) {
-    return [key, scale](const json& r) { return r["design"][key].get<double>() * scale; };
-  };
+  doc.heading("Trade-offs: E_W against each free variable, by ball size");
   const auto by_ball = [](const json& r) { return number(r["design"]["ball_diameter"].get<double>() * 1e3, 3) + " mm balls"; };
-  io::PlotSpec fin = quantity_plot(records, design_x("fin_height", 1e3), by_ball, "specific_impact_energy",
-                                   "specific_impact_energy_stderr", 1.0);
-  fin.title = "E_W of every evaluation against fin height";
-  fin.x_label = "fin height [mm]";
-  fin.y_label = "E_W [J/(kg s)], error bars: standard error";
-  doc.figure(fig.draw("ew_vs_fin_height", fin), fin.title + ", by ball size");
+  for (const auto& v : resolved["resolved"]["free_variables"]) {
+    const std::string name = v;
+    const double scale = name == "fin_height" || name == "ball_diameter" ? 1e3 : 1.0;
+    io::PlotSpec spec = quantity_plot(
+        records, [name, scale](const json& r) { return r["design"][name].get<double>() * scale; }, by_ball,
+        "specific_impact_energy", "specific_impact_energy_stderr", 1.0, false);
+    json axis = {{"variable", name}, {"unit", scale > 1 ? "m" : "-"}};
+    double unused = 1;
+    spec.title = "E_W of every evaluation against " + axis_title(axis, unused);
+    spec.x_label = axis_title(axis, unused);
+    spec.y_label = "E_W [J/(kg s)], error bars: standard error";
+    doc.figure(fig.draw("ew_vs_" + name, spec), spec.title + ", by ball size");
+  }
   io::PlotSpec trade = quantity_plot(records, [](const json& r) { return r["grinding_time"].get<double>() / 3600; }, by_ball,
-                                     "specific_energy", "", 1.0);
+                                     "specific_energy", "", 1.0, false);
   trade.title = "Grinding time against specific energy, every evaluation";
   trade.x_label = "grinding time to the target D50 [h]";
   trade.y_label = "specific energy [kWh/t]";

@@ -41,9 +41,9 @@ cut -d, -f1-20 "$work/part/evaluations.csv" > "$work/b.csv"
 cmp -s "$work/a.csv" "$work/b.csv" || fail "the resumed sweep differs from the uninterrupted one"
 
 # Reports of the shipped optimisation and convergence runs.
-cp -r "$results/runs/quickstart" "$work/opt"
+cp -r "$results/quickstart" "$work/opt"
 "$millopt" report "$work/opt" > /dev/null || fail "optimisation report exited $?"
-for fig in history ew_vs_fin_height time_vs_energy grinding_curves; do
+for fig in history ew_vs_fill ew_vs_speed_fraction time_vs_energy grinding_curves; do
   [[ -s $work/opt/figures/$fig.png ]] || fail "optimisation figure $fig.png missing"
 done
 cp -r "$results/paper-60L-tumbling/convergence-0.8Nc" "$work/conv"
