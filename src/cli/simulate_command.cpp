@@ -50,6 +50,11 @@ int simulate(const SimulateOptions& o) {
               scene.run.time_step, scene.run.time_step_auto ? " (auto)" : "", st.stability_limit, st.normal_limit,
               st.spin_limit, st.single_contact_limit,
               st.contact_duration, st.steps_per_contact, st.rayleigh_time, st.max_impact_speed);
+  if (scene.run.periodic_slice > 0) {
+    const mill::MillScene slice = mill::periodic_slice_of(scene);
+    std::printf("periodic slice of %.3f m: %d balls simulated, no end plates; power scaled by %.4g to the whole pot\n",
+                scene.run.periodic_slice, slice.balls.count, static_cast<double>(scene.balls.count) / slice.balls.count);
+  }
   if (st.beyond_limit()) std::printf("warning: the time step exceeds the stability limit (--allow-unstable)\n");
   for (const auto& w : st.warnings) std::printf("warning: %s\n", w.c_str());
   std::fflush(stdout);

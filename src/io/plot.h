@@ -14,6 +14,7 @@ struct Series {
   double point_size = 1.3;
   double radius = 0;                  // > 0: filled circles of this radius in x units (balls)
   bool connect = false;               // points (and error bars) joined by lines
+  std::string line_colour;            // e.g. "black"; empty: gnuplot's sequence
 };
 
 struct PlotSpec {

@@ -1,6 +1,8 @@
 #include "io/snapshot_writer.h"
 
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -18,8 +20,10 @@ std::string snapshot_csv(const mill::Snapshot& s, int digits, bool world_frame) 
   std::ostringstream csv;
   csv.precision(digits);
   csv << "# time_s=" << s.time
-      << (world_frame ? " world frame: gravity along -y, z along the pot axis at rest" : " pot frame: z along the pot axis")
-      << "\nball,x_m,y_m,z_m,speed_m_per_s\n";
+      << (world_frame ? " world frame: gravity along -y, z along the pot axis at rest" : " pot frame: z along the pot axis");
+  // The pot's turn about its axis (fin k sits at this angle plus 2 pi k / fins).
+  if (world_frame) csv << " pot_angle_rad=" << std::atan2(s.orientation(1, 0), s.orientation(0, 0));
+  csv << "\nball,x_m,y_m,z_m,speed_m_per_s\n";
   for (std::size_t i = 0; i < s.ball.size(); ++i) {
     const dem::Vec3 x = world_frame ? dem::Vec3(s.orientation * s.position[i]) : s.position[i];
     csv << s.ball[i] << ',' << x.x() << ',' << x.y() << ',' << x.z() << ',' << s.speed[i] << '\n';
@@ -27,14 +31,16 @@ std::string snapshot_csv(const mill::Snapshot& s, int digits, bool world_frame) 
   return csv.str();
 }
 
-std::vector<ChargePoint> read_snapshot_csv(const std::string& path) {
+ChargeSnapshot read_snapshot_csv(const std::string& path) {
   std::ifstream in(path);
-  std::vector<ChargePoint> out;
+  ChargeSnapshot out;
   std::string line;
   while (std::getline(in, line)) {
+    if (const auto at = line.find("pot_angle_rad="); line.starts_with("#") && at != std::string::npos)
+      out.pot_angle = std::strtod(line.c_str() + at + 14, nullptr);
     ChargePoint p;
     unsigned long id;
-    if (std::sscanf(line.c_str(), "%lu,%lf,%lf,%lf,%lf", &id, &p.x, &p.y, &p.z, &p.speed) == 5) out.push_back(p);
+    if (std::sscanf(line.c_str(), "%lu,%lf,%lf,%lf,%lf", &id, &p.x, &p.y, &p.z, &p.speed) == 5) out.balls.push_back(p);
   }
   return out;
 }

@@ -14,7 +14,11 @@ std::string snapshot_csv(const mill::Snapshot& s, int digits, bool world_frame);
 struct ChargePoint {
   double x, y, z, speed;
 };
-std::vector<ChargePoint> read_snapshot_csv(const std::string& path);
+struct ChargeSnapshot {
+  std::vector<ChargePoint> balls;
+  double pot_angle = 0;  // [rad] about the axis, world frame files only
+};
+ChargeSnapshot read_snapshot_csv(const std::string& path);
 
 class SnapshotWriter {
  public:

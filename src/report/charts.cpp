@@ -88,25 +88,39 @@ io::PlotSpec spectra(const Records& records, const std::vector<std::string>& nam
   return spec;
 }
 
-io::PlotSpec cross_section(const std::vector<io::ChargePoint>& balls, double pot_diameter, double ball_diameter,
+io::PlotSpec cross_section(const io::ChargeSnapshot& charge, double pot_diameter, double ball_diameter, const FinOutline& fins,
                            const std::string& title) {
   io::PlotSpec spec = io::plot_spec(title, "x, horizontal [mm]", "y, up [mm]");
   spec.colour_label = "ball speed [m/s]";
   spec.equal_axes = true;
   io::Series shell = io::line_series("pot shell");
+  shell.line_colour = "black";
   for (int i = 0; i <= 180; ++i) {
     const double a = 2 * std::numbers::pi * i / 180;
     shell.x.push_back(0.5e3 * pot_diameter * std::cos(a));
     shell.y.push_back(0.5e3 * pot_diameter * std::sin(a));
   }
-  io::Series charge = io::point_series("balls (all, projected along the axis)");
-  charge.radius = 0.5e3 * ball_diameter;
-  for (const auto& b : balls) {
-    charge.x.push_back(b.x * 1e3);
-    charge.y.push_back(b.y * 1e3);
-    charge.colour.push_back(b.speed);
+  io::Series balls = io::point_series("balls (all, projected along the axis)");
+  balls.radius = 0.5e3 * ball_diameter;
+  for (const auto& b : charge.balls) {
+    balls.x.push_back(b.x * 1e3);
+    balls.y.push_back(b.y * 1e3);
+    balls.colour.push_back(b.speed);
   }
-  spec.series = {shell, charge};
+  spec.series = {shell, balls};
+  // Each fin as a closed outline: radial from R - h to R, tangential +-w/2. A blank line between
+  // fins would need gnuplot's data blocks; one series per fin keeps the format simple.
+  const double R = 0.5e3 * pot_diameter, h = 1e3 * fins.height, hw = 0.5e3 * fins.width;
+  for (int k = 0; k < (fins.height > 0 ? fins.count : 0); ++k) {
+    const double a = charge.pot_angle + 2 * std::numbers::pi * k / fins.count, c = std::cos(a), s = std::sin(a);
+    io::Series fin = io::line_series(k == 0 ? "fins" : "");
+    fin.line_colour = "black";
+    for (const auto& [u, v] : {std::pair{R - h, -hw}, {R, -hw}, {R, hw}, {R - h, hw}, {R - h, -hw}}) {
+      fin.x.push_back(c * u - s * v);
+      fin.y.push_back(s * u + c * v);
+    }
+    spec.series.push_back(std::move(fin));
+  }
   return spec;
 }
 

@@ -43,8 +43,13 @@ io::PlotSpec grinding_curves(const Records& best, const std::vector<std::string>
 // Collision-energy spectra (collisions per second per bin) of the given records, log-log.
 io::PlotSpec spectra(const Records& records, const std::vector<std::string>& names);
 
-// The charge seen along the pot axis (all balls projected), coloured by speed, with the shell.
-io::PlotSpec cross_section(const std::vector<io::ChargePoint>& balls, double pot_diameter, double ball_diameter,
+// The charge seen along the pot axis (all balls projected), coloured by speed, with the shell
+// and the fins (count, radial height and width [m]) where the pot had turned to.
+struct FinOutline {
+  int count = 0;
+  double height = 0, width = 0;
+};
+io::PlotSpec cross_section(const io::ChargeSnapshot& charge, double pot_diameter, double ball_diameter, const FinOutline& fins,
                            const std::string& title);
 
 // Relative error of E_W and power against wall time, by ladder axis (rungs with a standard error).

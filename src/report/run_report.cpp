@@ -220,6 +220,10 @@ ReportResult sweep_report(const std::string& dir, ReportDocument& doc, Figures& 
   const std::size_t step = std::max<std::size_t>(1, (records.size() + 5) / 6);
   for (std::size_t k = 0; k < records.size(); k += step) chosen.push_back(records[k]);
   add_spectra(doc, fig, chosen);
+  const json& fin_json = resolved["resolved"]["scene_at_first_point"]["mill"]["fins"];
+  const auto fins = [&](const json& r) {
+    return FinOutline{fin_json.value("count", 0), r["design"]["fin_height"].get<double>(), fin_json.value("width", 0.0)};
+  };
   bool heading = false;
   for (const auto& r : chosen) {
     char file[64];
@@ -233,7 +237,7 @@ ReportResult sweep_report(const std::string& dir, ReportDocument& doc, Figures& 
                               (r.value("rocking", false) ? ", rocking" : "");
     doc.figure(fig.draw("charge_" + std::to_string(r["index"].get<int>()),
                         cross_section(io::read_snapshot_csv(dir + file), r["pot_diameter"].get<double>(),
-                                      r["design"]["ball_diameter"].get<double>(), title)),
+                                      r["design"]["ball_diameter"].get<double>(), fins(r), title)),
                title + " (world frame, gravity down; colour: ball speed)");
   }
   std::vector<std::string> swept;
