@@ -15,10 +15,12 @@
 #include "cli/exit_codes.h"
 #include "dem/numerical_failure.h"
 #include "io/atomic_file.h"
+#include "io/calibration_json.h"
 #include "io/input_error.h"
 #include "io/json_node.h"
 #include "io/scene_json.h"
 #include "io/snapshot_writer.h"
+#include "io/summary_json.h"
 #include "io/study_json.h"
 #include "mill/mill_run.h"
 #include "mill/stability.h"
@@ -37,6 +39,7 @@ std::variant<OpenStudy, int> open_study(const std::string& command, const std::s
   try {
     const io::JsonNode root = io::JsonNode::load_file(study_file);
     s.study = io::read_study(root);
+    s.input = root.raw();
     std::ifstream cal(s.study.calibration_file);
     std::stringstream cal_text;
     cal_text << cal.rdbuf();
@@ -71,6 +74,18 @@ std::variant<OpenStudy, int> open_study(const std::string& command, const std::s
   return s;
 }
 
+nlohmann::json resolved_study_json(const OpenStudy& s, nlohmann::json specific, std::uint32_t seed) {
+  const optimizer::Study& st = s.study;
+  const auto& sp = st.space;
+  specific.update({{"pot_diameter", sp.pot_diameter()}, {"pot_length", sp.pot_length()}, {"volume", sp.volume},
+                   {"critical_speed_rpm", mill::critical_speed_rpm(sp.pot_diameter())},
+                   {"grinding", {{"initial_d50", st.grinding.initial_d50}, {"target_d50", st.grinding.target_d50},
+                                 {"limit_ratio", st.grinding.limit_ratio}}},
+                   {"calibration", {{"file", st.calibration_file}, {"illustrative", st.calibration_illustrative},
+                                    {"relation", io::kp_relation_json(st.relation)}}}});
+  return {{"input", s.input}, {"resolved", specific}, {"provenance", io::provenance_json(sp.base.run.threads, seed)}};
+}
+
 namespace {
 std::atomic<int> interrupts{0};
 void on_signal(int) {
@@ -93,16 +108,13 @@ namespace {
 // Collision rates by kind and the non-empty bins of the energy spectrum, per second sampled.
 void add_collisions(nlohmann::json& rec, const mill::MillResult& r) {
   const double T = r.sampled_time;
-  nlohmann::json by_kind = nlohmann::json::object();
-  for (int k = 0; k < dem::contact_kind_count; ++k)
-    by_kind[dem::contact_kind_name(static_cast<dem::ContactKind>(k))] = static_cast<double>(r.totals.collisions[k]) / T;
   std::vector<double> edge, rate;
   for (int b = 1; b < mill::SpectrumBins::count; ++b)
     if (r.totals.spectrum_counts[b] > 0) {
       edge.push_back(mill::SpectrumBins::lower_edge(b));
       rate.push_back(static_cast<double>(r.totals.spectrum_counts[b]) / T);
     }
-  rec["collision_rate"] = by_kind;
+  rec["collision_rate"] = io::collision_rate_json(r.totals, T);
   rec["collision_rate_total"] = static_cast<double>(r.totals.total_collisions()) / T;
   rec["collision_spectrum"] = {{"lower_edge_J", edge}, {"rate_per_s", rate},
                                {"bins_per_decade", mill::SpectrumBins::per_decade}};

@@ -23,12 +23,18 @@ nlohmann::json design_json(const optimizer::Design& d);  // round-trips bit-iden
 // `sweep`: the command runs sweep studies (else optimisation studies), and refuses the other kind.
 struct OpenStudy {
   optimizer::Study study;
+  nlohmann::json input;  // the study file as parsed
   std::string hash;
   std::unique_ptr<io::Journal> journal;
 };
 // Returns the exit status on failure (the message printed, prefixed by `command`).
 std::variant<OpenStudy, int> open_study(const std::string& command, const std::string& study_file, const std::string& out,
                                         bool resume, int threads, bool sweep);
+
+// study.resolved.json of an optimisation or a sweep: the input, then under "resolved" the pot
+// from the volume, the grinding target, the calibration and `specific` (the kind's own keys),
+// then the provenance.
+nlohmann::json resolved_study_json(const OpenStudy& s, nlohmann::json specific, std::uint32_t seed);
 
 // SIGINT/SIGTERM while it lives: the first asks the run to stop before its next evaluation,
 // a second leaves at once (the journal is whole after every line).

@@ -90,9 +90,8 @@ class Evaluator {
   std::map<std::pair<double, std::vector<double>>, nlohmann::json> seen_;
 };
 
-// The study as it will run: the input and everything derived from it.
-nlohmann::json resolved_study_json(const std::string& file, const optimizer::Study& st, int per_choice) {
-  const io::JsonNode input = io::JsonNode::load_file(file);
+// The optimisation's own part of study.resolved.json.
+nlohmann::json optimisation_json(const optimizer::Study& st, int per_choice) {
   const auto& sp = st.space;
   nlohmann::json vars = nlohmann::json::object();
   const auto var = [](const optimizer::Variable& v) {
@@ -105,22 +104,13 @@ nlohmann::json resolved_study_json(const std::string& file, const optimizer::Stu
   vars["fill"] = var(sp.fill);
   vars["speed_fraction"] = var(sp.speed_fraction);
   mill::MillScene example = sp.scene_of(sp.design_of(sp.start(), sp.ball_diameter_choices().front()));
-  return {{"input", input.raw()},
-          {"resolved",
-           {{"pot_diameter", sp.pot_diameter()}, {"pot_length", sp.pot_length()}, {"volume", sp.volume},
-            {"critical_speed_rpm", mill::critical_speed_rpm(sp.pot_diameter())},
-            {"variables", vars}, {"free_variables", sp.free_names()}, {"evaluations_per_ball_diameter", per_choice},
-            {"objective", optimizer::objective_name(st.objective)}, {"max_power", st.max_power},
-            {"max_ball_mass", st.max_ball_mass},
-            {"grinding", {{"initial_d50", st.grinding.initial_d50}, {"target_d50", st.grinding.target_d50},
-                          {"limit_ratio", st.grinding.limit_ratio}}},
-            {"calibration", {{"file", st.calibration_file}, {"illustrative", st.calibration_illustrative},
-                             {"relation", io::kp_relation_json(st.relation)}}},
-            {"optimizer", {{"algorithm", st.optimizer.algorithm}, {"local_algorithm", st.optimizer.local_algorithm},
-                           {"max_evaluations", st.optimizer.max_evaluations}, {"seed", st.optimizer.seed},
-                           {"x_tolerance_relative", st.optimizer.x_tolerance_relative}}},
-            {"scene_at_start_point", io::scene_to_json(example)}}},
-          {"provenance", io::provenance_json(st.space.base.run.threads, st.optimizer.seed)}};
+  return {{"variables", vars}, {"free_variables", sp.free_names()}, {"evaluations_per_ball_diameter", per_choice},
+          {"objective", optimizer::objective_name(st.objective)}, {"max_power", st.max_power},
+          {"max_ball_mass", st.max_ball_mass},
+          {"optimizer", {{"algorithm", st.optimizer.algorithm}, {"local_algorithm", st.optimizer.local_algorithm},
+                         {"max_evaluations", st.optimizer.max_evaluations}, {"seed", st.optimizer.seed},
+                         {"x_tolerance_relative", st.optimizer.x_tolerance_relative}}},
+          {"scene_at_start_point", io::scene_to_json(example)}};
 }
 
 // A short timed probe of the start design: particle-steps per second, times the steps of a
@@ -175,7 +165,8 @@ std::string summary_markdown(const optimizer::Study& st, const nlohmann::json& b
 int optimize(const OptimizeOptions& o) {
   auto opened = open_study("optimize", o.study_file, o.out, o.resume, o.threads, false);
   if (const int* code = std::get_if<int>(&opened)) return *code;
-  auto& [study, hash, journal] = std::get<OpenStudy>(opened);
+  OpenStudy& open = std::get<OpenStudy>(opened);
+  auto& [study, input, hash, journal] = open;
 
   const auto choices = study.space.ball_diameter_choices();
   const int per_choice = std::max(1, study.optimizer.max_evaluations / static_cast<int>(choices.size()));
@@ -189,7 +180,7 @@ int optimize(const OptimizeOptions& o) {
                 return s;
               }().c_str(), total, study.calibration_illustrative ? " (ILLUSTRATIVE calibration)" : "");
   if (!journal->records().empty()) std::printf("resuming: %zu evaluations in the journal are replayed\n", journal->records().size());
-  io::write_file_atomically(o.out + "/study.resolved.json", resolved_study_json(o.study_file, study, per_choice).dump(2) + "\n");
+  io::write_file_atomically(o.out + "/study.resolved.json", resolved_study_json(open, optimisation_json(study, per_choice), study.optimizer.seed).dump(2) + "\n");
   estimate_cost(study, total);
   std::fflush(stdout);
 

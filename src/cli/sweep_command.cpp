@@ -11,8 +11,6 @@
 #include "cli/design_evaluation.h"
 #include "cli/exit_codes.h"
 #include "io/atomic_file.h"
-#include "io/calibration_json.h"
-#include "io/json_node.h"
 #include "io/scene_json.h"
 #include "io/summary_json.h"
 #include "sweep.h"
@@ -50,20 +48,11 @@ nlohmann::json axes_json(const optimizer::Sweep& sweep) {
   return a;
 }
 
-nlohmann::json resolved_json(const std::string& file, const optimizer::Study& st) {
-  const auto& sp = st.space;
-  const auto first = optimizer::scene_of_point(sp, st.fixed, *st.sweep, st.sweep->points().front());
-  return {{"input", io::JsonNode::load_file(file).raw()},
-          {"resolved",
-           {{"kind", "sweep"}, {"pot_diameter", sp.pot_diameter()}, {"pot_length", sp.pot_length()}, {"volume", sp.volume},
-            {"critical_speed_rpm", mill::critical_speed_rpm(sp.pot_diameter())}, {"sweep", axes_json(*st.sweep)},
-            {"fixed", design_json(st.fixed)}, {"points", st.sweep->points().size()},
-            {"grinding", {{"initial_d50", st.grinding.initial_d50}, {"target_d50", st.grinding.target_d50},
-                          {"limit_ratio", st.grinding.limit_ratio}}},
-            {"calibration", {{"file", st.calibration_file}, {"illustrative", st.calibration_illustrative},
-                             {"relation", io::kp_relation_json(st.relation)}}},
-            {"scene_at_first_point", io::scene_to_json(first.scene)}}},
-          {"provenance", io::provenance_json(sp.base.run.threads, sp.base.run.seed)}};
+// The sweep's own part of study.resolved.json.
+nlohmann::json sweep_json(const optimizer::Study& st, std::size_t points) {
+  const auto first = optimizer::scene_of_point(st.space, st.fixed, *st.sweep, st.sweep->points().front());
+  return {{"kind", "sweep"}, {"sweep", axes_json(*st.sweep)}, {"fixed", design_json(st.fixed)}, {"points", points},
+          {"scene_at_first_point", io::scene_to_json(first.scene)}};
 }
 
 std::string summary_markdown(const optimizer::Study& st, const std::vector<nlohmann::json>& records, std::size_t total,
@@ -105,12 +94,13 @@ std::string summary_markdown(const optimizer::Study& st, const std::vector<nlohm
 int sweep(const SweepOptions& o) {
   auto opened = open_study("sweep", o.study_file, o.out, o.resume, o.threads, true);
   if (const int* code = std::get_if<int>(&opened)) return *code;
-  auto& [study, hash, journal] = std::get<OpenStudy>(opened);
+  OpenStudy& open = std::get<OpenStudy>(opened);
+  auto& [study, input, hash, journal] = open;
   const auto points = study.sweep->points();
   std::printf("millopt sweep %s: study \"%s\" (%s), %zu points%s\n", o.study_file.c_str(), study.name.c_str(), hash.c_str(),
               points.size(), study.calibration_illustrative ? " (ILLUSTRATIVE calibration)" : "");
   if (!journal->records().empty()) std::printf("resuming: %zu points in the journal\n", journal->records().size());
-  io::write_file_atomically(o.out + "/study.resolved.json", resolved_json(o.study_file, study).dump(2) + "\n");
+  io::write_file_atomically(o.out + "/study.resolved.json", resolved_study_json(open, sweep_json(study, points.size()), study.space.base.run.seed).dump(2) + "\n");
   std::filesystem::create_directories(o.out + "/points");
 
   JournaledEvaluations evaluations(*journal);

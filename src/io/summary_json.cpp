@@ -45,6 +45,10 @@ json per_kind(auto value) {
 }
 }  // namespace
 
+json collision_rate_json(const mill::ImpactTotals& t, double seconds) {
+  return per_kind([&](int k) { return static_cast<double>(t.collisions[k]) / seconds; });
+}
+
 json summary_json(const mill::MillScene& scene, const mill::MillResult& r) {
   const auto& t = r.totals;
   const double T = r.sampled_time;
@@ -83,7 +87,7 @@ json summary_json(const mill::MillScene& scene, const mill::MillResult& r) {
       {"impact_energy_total", r.impact_energy},
       {"collisions", per_kind([&](int k) { return t.collisions[k]; })},
       {"collisions_total", t.total_collisions()},
-      {"collision_rate", per_kind([&](int k) { return static_cast<double>(t.collisions[k]) / T; })},
+      {"collision_rate", collision_rate_json(t, T)},
       {"collision_rate_total", static_cast<double>(t.total_collisions()) / T},
       {"impact_energy_by_kind", per_kind([&](int k) {
          return scene.run.impact_speed == mill::ImpactSpeed::full ? t.energy_full[k] : t.energy_normal[k];

@@ -12,6 +12,8 @@ namespace millopt::io {
 
 nlohmann::json provenance_json(int threads, std::uint32_t seed);
 nlohmann::json stability_json(const mill::MillScene& scene, const mill::StabilityReport& report);
+// Collisions per second by contact kind over `seconds` sampled.
+nlohmann::json collision_rate_json(const mill::ImpactTotals& totals, double seconds);
 nlohmann::json summary_json(const mill::MillScene& scene, const mill::MillResult& result);
 nlohmann::json failure_json(const mill::MillScene& scene, const dem::FailureReport& failure);
 
