@@ -1,18 +1,33 @@
-// Throughput of the mill step: the paper's 60 L pot (D 344 mm, L 690 mm, 7870 balls of 15 mm,
-// Table 1 materials) in steady rotation at 0.8 Nc: the performance issue's reference scene
-// (fins, Hertz-Mindlin, e = 0.2, dt 10 us); voigt at its auto step with and without fins; and the
-// plain tumbling scene through the specialised step (no fins, no rocking compiled in) against
-// the general one (fin loop and swing kinematics compiled in, with zero fins and zero swing).
+// Throughput of the mill step on the performance issue's scenes, all with its reference physics
+// (Table 1 materials, Hertz-Mindlin with tangential history, e = 0.2, mu = 0.8, dt = 10 us, 15 mm
+// balls, 0.8 Nc):
+//   60L_fins         the paper's 60 L pot (Table 2: D 344 mm, L 690 mm, 3 fins 20 x 10 mm, 7870 balls)
+//   60L_no_fins      the same pot without fins, through the specialised step (no fin code)
+//   60L_no_fins_general  the same through the general step (fin and swing code compiled in, unused)
+//   300L_rocking     the 300 L pot (D 590 mm, L 1185 mm, 3 fins 40 x 10 mm, 39120 balls), rocking
+//                    30 deg at 12 swings per minute
+//   scaling/N        the 60 L pot scaled so that it holds N balls (same fill, fins, 0.8 Nc)
+// Each scene is charged and turned once per process (outside the timed loop, ~10-300 s), then every
+// run builds a fresh engine on it and warms it up before timing.
 //
-//   build/bench/mill_bench --benchmark_repetitions=3 --benchmark_report_aggregates_only=true
-//   (--benchmark_filter=reference for the reference scene alone: each instance settles its charge
-//   first, which takes tens of seconds)
+//   build/bench/mill_bench --benchmark_filter='60L|300L' --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+//   build/bench/mill_bench --benchmark_filter=scaling --benchmark_repetitions=3 --benchmark_report_aggregates_only=true
+//
+// Counters: particle_steps_per_s; contacts_per_particle (ball-ball, both ends counted);
+// ns_per_contact (wall time per ball-ball contact-step); steps_per_rebuild; share_* (wall time of
+// each stage of the step); bytes_per_ball (heap held by the particles, the walls' history and the
+// engine with its neighbour list, after the run).
 #include <benchmark/benchmark.h>
+#include <malloc.h>
 
 #include <algorithm>
+#include <cmath>
+#include <map>
+#include <memory>
 
 #include "dem/contact_params.h"
 #include "dem/engine.h"
+#include "dem/restitution.h"
 #include "mill/filling.h"
 #include "mill/impact_ledger.h"
 #include "mill/pot_walls.h"
@@ -21,33 +36,99 @@ namespace {
 
 using namespace millopt;
 
-// Law: the contact law; the reference scene of the performance issue is Hertz-Mindlin with
-// restitution 0.2 at dt = 10 us, the paper reading voigt with critical damping at 2.4 us ("auto").
-template <bool CompiledFins, bool CompiledRocking, class Law = dem::LinearVoigt>
-void mill_60L(benchmark::State& state) {
-  const bool fins = state.range(0) != 0;
-  const int threads = static_cast<int>(state.range(1));
-  mill::PotGeometry pot{0.344, 0.690, fins ? mill::Fins{3, 0.020, 0.010} : mill::Fins{}};
-  constexpr bool hertz = Law::kind == dem::ContactLaw::hertz_mindlin;
-  const double d = 0.015, dt = hertz ? 1e-5 : 2.4e-6;
-  dem::Particles p;
-  for (const auto& x : mill::place_balls(pot, d, 7870, 1)) p.add_sphere(x, d / 2, 3452);
-  const double zeta = hertz ? dem::damping_ratio_for_restitution(dem::ContactLaw::hertz_mindlin, 0.2) : 1.0;
-  const dem::ContactParams c = dem::make_contact_params({3.5e8, 0.23}, {3.5e8, 0.23}, 0.8, zeta);
-  const double spin = mill::rpm_to_rad_per_s(0.8 * mill::critical_speed_rpm(pot.diameter));
-  mill::PotWalls<CompiledFins, CompiledRocking> walls(pot, mill::PotMotion(spin, {}, 0.05), c, p.size(), threads);
-  mill::ImpactLedger ledger(threads, mill::ImpactSpeed::full);
-  dem::EngineSettings s;
-  s.time_step = dt;
-  s.threads = threads;
-  dem::Engine<Law, mill::PotWalls<CompiledFins, CompiledRocking>, mill::ImpactLedger> engine(s, c, p, walls, ledger);
-  engine.run(static_cast<long>(0.6 / dt));  // settle 0.05 s, then 0.55 s turning: the charge cataracts
-  const long steps = hertz ? 400 : 1000;
+constexpr double ball_diameter = 0.015, density = 3452, time_step = 1e-5;
+constexpr int max_threads = 2;
+using Law = dem::HertzMindlin;
+
+struct SceneSpec {
+  mill::PotGeometry pot;
+  int balls;
+  mill::Rocking rocking;
+  double turn_time;  // [s] of turning before timing (the pot starts at 0.05 s)
+};
+
+SceneSpec paper_60L(bool fins) {
+  return {{0.344, 0.690, fins ? mill::Fins{3, 0.020, 0.010} : mill::Fins{}}, 7870, {}, 0.95};
+}
+SceneSpec paper_300L_rocking() {
+  return {{0.590, 1.185, mill::Fins{3, 0.040, 0.010}}, 39120, {30.0 * M_PI / 180.0, 0.2}, 0.35};
+}
+// The 60 L pot scaled by (N / 7870)^(1/3): the same fill and shape for N balls. Turned for 0.25 s
+// only (the 150k pot would take minutes more to reach steady rotation); the charge is moving and
+// lifted by then, with contact counts close to the steady ones.
+SceneSpec scaled_60L(int balls) {
+  const double s = std::cbrt(balls / 7870.0);
+  return {{0.344 * s, 0.690 * s, mill::Fins{3, 0.020, 0.010}}, balls, {}, 0.25};
+}
+
+// Heap in use [bytes], small blocks and mmapped large ones.
+std::size_t heap_in_use() {
+  const struct mallinfo2 m = mallinfo2();
+  return m.uordblks + m.hblkhd;
+}
+
+dem::ContactParams reference_contact() {
+  const double zeta = dem::damping_ratio_for_restitution(dem::ContactLaw::hertz_mindlin, 0.2);
+  return dem::make_contact_params({3.5e8, 0.23}, {3.5e8, 0.23}, 0.8, zeta);
+}
+
+template <bool Fins, bool Rocking>
+struct Scene {
+  using Walls = mill::PotWalls<Fins, Rocking>;
+  using Step = dem::Engine<Law, Walls, mill::ImpactLedger>;
+  dem::Particles particles;
+  std::unique_ptr<Walls> walls;
+  mill::ImpactLedger ledger{max_threads, mill::ImpactSpeed::full};
+  std::size_t bytes = 0;  // particles, walls and ledger
+  double time = 0.0;      // [s] where the last engine left the clock
+
+  explicit Scene(const SceneSpec& spec) {
+    const std::size_t before = heap_in_use();
+    for (const auto& x : mill::place_balls(spec.pot, ball_diameter, spec.balls, 1))
+      particles.add_sphere(x, ball_diameter / 2, density);
+    const double spin = mill::rpm_to_rad_per_s(0.8 * mill::critical_speed_rpm(spec.pot.diameter));
+    walls = std::make_unique<Walls>(spec.pot, mill::PotMotion(spin, spec.rocking, 0.05), reference_contact(),
+                                    particles.size(), max_threads);
+    {
+      Step turn(settings(max_threads), reference_contact(), particles, *walls, ledger);
+      turn.run(static_cast<long>((0.05 + spec.turn_time) / time_step));
+      time = turn.time();
+    }
+    bytes = heap_in_use() - before;
+  }
+  dem::EngineSettings settings(int threads) const {
+    dem::EngineSettings s;
+    s.start_time = time;  // the pot's pose follows the clock
+    s.time_step = time_step;
+    s.threads = threads;
+    return s;
+  }
+};
+
+template <bool Fins, bool Rocking>
+Scene<Fins, Rocking>& scene(const std::string& key, const SceneSpec& spec) {
+  static std::map<std::string, std::unique_ptr<Scene<Fins, Rocking>>> cache;
+  auto& s = cache[key];
+  if (!s) s = std::make_unique<Scene<Fins, Rocking>>(spec);
+  return *s;
+}
+
+template <bool Fins, bool Rocking>
+void run_scene(benchmark::State& state, Scene<Fins, Rocking>& sc) {
+  const int threads = static_cast<int>(state.range(0));
+  const std::size_t before = heap_in_use();
+  typename Scene<Fins, Rocking>::Step engine(sc.settings(threads), reference_contact(),
+                                             sc.particles, *sc.walls, sc.ledger);
+  engine.run(200);  // rebuild the list and the contacts' springs
+  const std::size_t engine_bytes = heap_in_use() - before;
+  const long steps = std::max(50L, static_cast<long>(3e6 / static_cast<double>(sc.particles.size())));
   const long builds0 = engine.neighbours().builds();
   const dem::StageTimes t0 = engine.stage_times();
   for (auto _ : state) engine.run(steps);
-  const double n = static_cast<double>(p.size()), contacts = static_cast<double>(engine.touching_pairs());
   const dem::StageTimes t1 = engine.stage_times();
+  sc.time = engine.time();
+  const double n = static_cast<double>(sc.particles.size()), contacts = static_cast<double>(engine.touching_pairs());
+  state.counters["balls"] = n;
   state.counters["particle_steps_per_s"] =
       benchmark::Counter(n * static_cast<double>(steps), benchmark::Counter::kIsIterationInvariantRate);
   state.counters["contacts_per_particle"] = 2.0 * contacts / n;
@@ -56,17 +137,30 @@ void mill_60L(benchmark::State& state) {
   state.counters["steps_per_rebuild"] = static_cast<double>(steps * static_cast<long>(state.iterations())) /
                                         std::max(1.0, static_cast<double>(engine.neighbours().builds() - builds0));
   const double total = t1.total() - t0.total();
+  state.counters["share_integrate"] = (t1.integrate - t0.integrate) / total;
   state.counters["share_neighbours"] = (t1.neighbours - t0.neighbours) / total;
   state.counters["share_pairs"] = (t1.pair_forces - t0.pair_forces) / total;
   state.counters["share_walls_finish"] = (t1.finish - t0.finish) / total;
+  state.counters["bytes_per_ball"] = static_cast<double>(sc.bytes + engine_bytes) / n;
+}
+
+void bench_60L_fins(benchmark::State& st) { run_scene(st, scene<true, false>("60L", paper_60L(true))); }
+void bench_60L_no_fins(benchmark::State& st) { run_scene(st, scene<false, false>("60L", paper_60L(false))); }
+void bench_60L_no_fins_general(benchmark::State& st) { run_scene(st, scene<true, true>("60L", paper_60L(false))); }
+void bench_300L_rocking(benchmark::State& st) { run_scene(st, scene<true, true>("300L", paper_300L_rocking())); }
+void bench_scaling(benchmark::State& st) {
+  const int balls = static_cast<int>(st.range(1));
+  run_scene(st, scene<true, false>("scaled" + std::to_string(balls), scaled_60L(balls)));
 }
 
 }  // namespace
 
-// Args: {fins present, threads}
-BENCHMARK(mill_60L<true, false, dem::HertzMindlin>)->Name("60L_reference_hertz_e0.2_dt10us")->Args({1, 1})->Args({1, 2})->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(mill_60L<true, false>)->Name("60L_fins_tumbling")->Args({1, 1})->Args({1, 2})->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(mill_60L<false, false>)->Name("60L_plain_specialised_step")->Args({0, 1})->Args({0, 2})->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(mill_60L<true, true>)->Name("60L_plain_general_step")->Args({0, 1})->Args({0, 2})->Unit(benchmark::kMillisecond)->UseRealTime();
+// Arg: threads.
+BENCHMARK(bench_60L_fins)->Name("60L_fins")->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(bench_60L_no_fins)->Name("60L_no_fins")->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(bench_60L_no_fins_general)->Name("60L_no_fins_general")->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(bench_300L_rocking)->Name("300L_rocking")->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+// Args: {threads, balls}.
+BENCHMARK(bench_scaling)->Name("scaling")->ArgsProduct({{1, 2}, {1000, 8000, 40000, 150000}})->Unit(benchmark::kMillisecond)->UseRealTime();
 
 BENCHMARK_MAIN();

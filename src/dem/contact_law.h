@@ -25,10 +25,12 @@ struct Stiffness {
 // (eta = 2 zeta sqrt(m* K) with m* the reduced mass for ball-ball, the ball mass for ball-wall).
 struct LinearVoigt {
   static constexpr ContactLaw kind = ContactLaw::linear_voigt;
-  static Stiffness stiffness(const ContactParams& p, double /*overlap*/, double m_eff, double r_eff) {
+  [[gnu::always_inline]] static Stiffness stiffness(const ContactParams& p, double /*overlap*/, double m_eff,
+                                                    double r_eff) {
     const double kn = p.hertz_coefficient * std::sqrt(r_eff);
     const double kt = kn * p.tangential_ratio;
-    return {kn, kt, 2.0 * p.damping_ratio * std::sqrt(m_eff * kn), 2.0 * p.damping_ratio * std::sqrt(m_eff * kt)};
+    const double eta_n = 2.0 * p.damping_ratio * std::sqrt(m_eff * kn);
+    return {kn, kt, eta_n, eta_n * p.linear_tangential_damping};
   }
   static double tangential_stiffness(const ContactParams& p, double /*overlap*/, double r_eff) {
     return p.hertz_coefficient * std::sqrt(r_eff) * p.tangential_ratio;
@@ -40,12 +42,13 @@ struct LinearVoigt {
 // form with zeta = sqrt(5/6) |beta(e)| replaced by the exact inversion in restitution.h).
 struct HertzMindlin {
   static constexpr ContactLaw kind = ContactLaw::hertz_mindlin;
-  static Stiffness stiffness(const ContactParams& p, double overlap, double m_eff, double r_eff) {
+  [[gnu::always_inline]] static Stiffness stiffness(const ContactParams& p, double overlap, double m_eff,
+                                                    double r_eff) {
     const double a = std::sqrt(r_eff * overlap);  // contact radius
     const double kn = p.hertz_coefficient * a;  // secant: K_n sqrt(delta), K_n = 4/3 E* sqrt(R*)
     const double kt = p.mindlin_coefficient * a;
-    const double sn = 1.5 * kn;
-    return {kn, kt, 2.0 * p.damping_ratio * std::sqrt(m_eff * sn), 2.0 * p.damping_ratio * std::sqrt(m_eff * kt)};
+    const double root = std::sqrt(m_eff * a);  // 2 zeta sqrt(m* S) = factor x sqrt(m* a), S = 3/2 kn or kt
+    return {kn, kt, p.hertz_normal_damping * root, p.hertz_tangential_damping * root};
   }
   static double tangential_stiffness(const ContactParams& p, double overlap, double r_eff) {
     return p.mindlin_coefficient * std::sqrt(r_eff * std::max(overlap, 0.0));
@@ -64,7 +67,7 @@ struct ContactForce {
 // accumulated displacement `spring` (u_t + r phi of Eq. 2), rotated into the current tangent
 // plane, capped by the Coulomb slider. Updates `spring` in place.
 template <class Law>
-inline ContactForce contact_force(const ContactParams& p, const Vec3& n, double overlap, const Vec3& v_rel,
+[[gnu::always_inline]] inline ContactForce contact_force(const ContactParams& p, const Vec3& n, double overlap, const Vec3& v_rel,
                                   double m_eff, double r_eff, double dt, Vec3& spring) {
   const Stiffness s = Law::stiffness(p, overlap, m_eff, r_eff);
   const double vn = v_rel.dot(n);

@@ -47,6 +47,9 @@ ContactParams make_contact_params(const ElasticMaterial& a, const ElasticMateria
   p.tangential_ratio = 1.0 / (2.0 * (1.0 + a.poisson_ratio));  // paper Eq. 8
   p.damping_ratio = damping_ratio;
   p.friction = friction;
+  p.linear_tangential_damping = std::sqrt(p.tangential_ratio);
+  p.hertz_normal_damping = 2.0 * damping_ratio * std::sqrt(1.5 * p.hertz_coefficient);
+  p.hertz_tangential_damping = 2.0 * damping_ratio * std::sqrt(p.mindlin_coefficient);
   return p;
 }
 

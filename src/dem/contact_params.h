@@ -24,6 +24,12 @@ struct ContactParams {
   double tangential_ratio = 0.0;    // K_t / K_n for the linear law, 1/(2(1+nu)) (paper Eq. 8)
   double damping_ratio = 1.0;       // zeta: eta = 2 zeta sqrt(m* k) (paper Eq. 9 is zeta = 1)
   double friction = 0.8;            // Coulomb slider mu (paper Eq. 2)
+  // Derived once, so that a contact takes one square root for both dashpots:
+  // linear: eta_n = 2 zeta sqrt(m* K_n), eta_t = eta_n sqrt(K_t / K_n);
+  // Hertz:  eta_n = 2 zeta sqrt(3/2 K_n) sqrt(m* a), eta_t = 2 zeta sqrt(8 G*) sqrt(m* a), a = sqrt(R* delta).
+  double linear_tangential_damping = 0.0;  // sqrt(tangential_ratio) [-]
+  double hertz_normal_damping = 0.0;       // 2 zeta sqrt(3/2 hertz_coefficient) [Pa^0.5]
+  double hertz_tangential_damping = 0.0;   // 2 zeta sqrt(mindlin_coefficient) [Pa^0.5]
 };
 
 // Builds the pair parameters from two elastic materials. `tangential_poisson` is the nu used in

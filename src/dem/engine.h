@@ -37,11 +37,12 @@ namespace millopt::dem {
 struct EngineSettings {
   double time_step = 1e-5;              // [s]
   Vec3 gravity = Vec3(0.0, -9.81, 0.0);  // [m/s^2]
-  double skin = 0.0;                    // neighbour-list skin [m]; 0 = 0.1 x largest ball diameter
+  double skin = 0.0;                    // neighbour-list skin [m]; 0 = 0.4 x largest radius (bench/mill_bench)
   int threads = 1;                      // logical threads (fixes the summation order)
   // > 0: z is periodic over [periodic_z_lower, periodic_z_lower + periodic_z) [m] (see
   // NeighborList); the boundary must then be uniform along z.
   double periodic_z = 0.0, periodic_z_lower = 0.0;
+  double start_time = 0.0;  // [s] the clock at step 0 (to go on from a state another engine left)
 };
 
 // Wall time spent in each stage [s], summed over the steps taken.
@@ -57,7 +58,8 @@ class Engine {
          Sink& sink)
       : settings_(checked(settings, particles)), ball_ball_(ball_ball), p_(particles), boundary_(boundary),
         sink_(sink), list_(settings_.skin, settings_.threads), acc_(settings_.threads),
-        clamps_(settings_.threads, 0), max_overlap_(settings_.threads, 0.0), tallies_(settings_.threads) {
+        clamps_(settings_.threads, 0), max_overlap_(settings_.threads, 0.0), tallies_(settings_.threads),
+        time_(settings_.start_time) {
     if (settings_.periodic_z > 0.0) list_.set_periodic_z(settings_.periodic_z, settings_.periodic_z_lower);
   }
 
@@ -121,6 +123,7 @@ class Engine {
   struct alignas(64) Tally {  // per thread, on its own cache line
     double dissipated = 0.0;    // by ball-ball contacts [J]
     double max_speed2 = 0.0;    // [m^2/s^2]
+    double displacement = 0.0;  // largest in the thread's range since the last build [m]
     std::uint32_t max_overlap_ball = 0;  // caller id
   };
 
@@ -129,8 +132,9 @@ class Engine {
       throw std::invalid_argument("time step must be positive and finite, in s");
     if (!s.gravity.allFinite()) throw std::invalid_argument("gravity must be finite");
     if (s.threads < 1) throw std::invalid_argument("thread count must be at least 1");
+    if (!std::isfinite(s.start_time)) throw std::invalid_argument("start time must be finite, in s");
     if (p.size() == 0) throw std::invalid_argument("a simulation needs at least one particle");
-    if (s.skin == 0.0) s.skin = 0.2 * p.max_radius();
+    if (s.skin == 0.0) s.skin = 0.4 * p.max_radius();
     return s;
   }
 
@@ -153,15 +157,16 @@ class Engine {
       for (auto* v : {&a.fx, &a.fy, &a.fz, &a.tx, &a.ty, &a.tz}) v->resize(p_.size());
   }
 
-  // Stage 1. Returns the largest displacement since the last neighbour build.
+  // Stage 1, with each thread's largest displacement since the last neighbour build (one pass
+  // over the positions). Returns the largest of all.
   double kick_drift() {
     const double dt = settings_.time_step, half = 0.5 * dt;
-    double worst = 0.0;
     const int T = settings_.threads;
 #pragma omp parallel num_threads(T)
     for (int t = omp_get_thread_num(); t < T; t += omp_get_num_threads()) {
       double v2max = tallies_[t].max_speed2;
-      for (std::size_t i = list_.range_begin(t); i < list_.range_end(t); ++i) {
+      const std::size_t lo = list_.range_begin(t), hi = list_.range_end(t);
+      for (std::size_t i = lo; i < hi; ++i) {
         const double im = p_.inv_mass[i], ii = p_.inv_inertia[i];
         p_.vx[i] += half * p_.fx[i] * im; p_.vy[i] += half * p_.fy[i] * im; p_.vz[i] += half * p_.fz[i] * im;
         p_.wx[i] += half * p_.tx[i] * ii; p_.wy[i] += half * p_.ty[i] * ii; p_.wz[i] += half * p_.tz[i] * ii;
@@ -169,27 +174,37 @@ class Engine {
         v2max = std::max(v2max, p_.vx[i] * p_.vx[i] + p_.vy[i] * p_.vy[i] + p_.vz[i] * p_.vz[i]);
       }
       tallies_[t].max_speed2 = v2max;
+      tallies_[t].displacement = list_.max_displacement(p_, lo, hi);
     }
-    worst = list_.max_displacement(p_);
-    if (!std::isfinite(worst)) fail_first_nonfinite();
+    double worst = 0.0;
+    bool finite = true;  // std::max would drop a NaN
+    for (int t = 0; t < T; ++t) {
+      finite = finite && std::isfinite(tallies_[t].displacement);
+      worst = std::max(worst, tallies_[t].displacement);
+    }
+    if (!finite) fail_first_nonfinite();
     return worst;
   }
 
-  // Stages 3 and 4.
+  // Stages 3 and 4, in one parallel region: every accumulator is complete at the barrier.
   void evaluate_forces(bool kick) {
     const double t0 = omp_get_wtime();
     boundary_.begin_force_evaluation(time_);
     const int T = settings_.threads;
     const bool periodic = list_.periodic();
-#pragma omp parallel num_threads(T)
-    for (int t = omp_get_thread_num(); t < T; t += omp_get_num_threads()) {
-      if (periodic) pair_forces<true>(t);
-      else pair_forces<false>(t);
-    }
-    const double t1 = omp_get_wtime();
     escaped_.assign(T, invalid);
+    double t1 = t0;
 #pragma omp parallel num_threads(T)
-    for (int t = omp_get_thread_num(); t < T; t += omp_get_num_threads()) finish(t, kick);
+    {
+      for (int t = omp_get_thread_num(); t < T; t += omp_get_num_threads()) {
+        if (periodic) pair_forces<true>(t);
+        else pair_forces<false>(t);
+      }
+#pragma omp barrier
+#pragma omp master
+      t1 = omp_get_wtime();
+      for (int t = omp_get_thread_num(); t < T; t += omp_get_num_threads()) finish(t, kick);
+    }
     times_.pair_forces += t1 - t0;
     times_.finish += omp_get_wtime() - t1;
     for (int t = 0; t < T; ++t)
@@ -309,7 +324,7 @@ class Engine {
   std::vector<Tally> tallies_;
   std::vector<std::size_t> escaped_;
   StageTimes times_;
-  double time_ = 0.0;
+  double time_;
   long step_ = 0;
   bool initialised_ = false;
 };

@@ -40,6 +40,8 @@ class NeighborList {
   bool needs_rebuild(const Particles& p) const;
   // Largest displacement since the last build [m]; NaN when a position is not finite.
   double max_displacement(const Particles& p) const;
+  // The same over particles [lo, hi) (serial: for a thread's own range); INFINITY before the first build.
+  double max_displacement(const Particles& p, std::size_t lo, std::size_t hi) const;
 
   // Sorts `p` into cell order, calls `on_permute(order)` so that per-particle data outside
   // Particles follows (new index k holds old particle order[k]), and rebuilds the list.

@@ -35,6 +35,12 @@ struct WallHistory {
     spring.swap(s);
     touching.swap(c);
   }
+  // True when any surface of the ball whose slots start at `base` is in contact.
+  bool any_touching(std::size_t base) const {
+    std::uint8_t any = 0;
+    for (int q = 0; q < slots_per_ball; ++q) any |= touching[base + q];
+    return any != 0;
+  }
   // Called when the surface is not in contact: forget the spring.
   void release(std::size_t slot) {
     if (touching[slot]) {
@@ -53,7 +59,7 @@ struct WallForce {
 // Ball (centre velocity v, angular velocity w, radius r, mass m) against the surface contact `c`,
 // whose material point at c.point moves with `surface_velocity`. Reports the onset to `sink`.
 template <class Law, class Sink>
-inline WallForce wall_contact_force(const ContactParams& p, const SurfaceContact& c, const Vec3& v, const Vec3& w,
+[[gnu::always_inline]] inline WallForce wall_contact_force(const ContactParams& p, const SurfaceContact& c, const Vec3& v, const Vec3& w,
                                     double r, double m, const Vec3& surface_velocity, double dt, WallHistory& h,
                                     std::size_t slot, ContactKind kind, int thread, Sink& sink) {
   const Vec3 v_rel = v - r * w.cross(c.normal) - surface_velocity;

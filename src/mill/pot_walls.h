@@ -63,12 +63,27 @@ class PotWalls {
     return sum;
   }
 
+  // Adds the pot's force and torque on ball i; false when the ball has left the pot.
   template <class Law, class Sink>
-  bool add_forces(std::size_t i, const dem::Particles& p, double dt, Vec3& force, Vec3& torque, int thread,
-                  Sink& sink) {
+  [[gnu::always_inline]] bool add_forces(std::size_t i, const dem::Particles& p, double dt, Vec3& force,
+                                         Vec3& torque, int thread, Sink& sink) {
+    const Vec3 c = pose_.orientation.transpose() * p.position(i);  // ball centre in the pot frame
+    const double r = p.radius[i], R = pot_.radius(), half_length = 0.5 * pot_.length;
+    const std::size_t base = i * static_cast<std::size_t>(history_.slots_per_ball);
+    // Most balls touch nothing: clear of the shell, the fins' reach and the end plates, with no
+    // contact to release. They cost this much (inlined in the step's loop) and no more.
+    const double clear = R - r - (HasFins ? pot_.fins.height : 0.0);
+    if (clear > 0.0 && c.x() * c.x() + c.y() * c.y() < clear * clear &&
+        (pot_.periodic || std::abs(c.z()) < half_length - r) && !history_.any_touching(base))
+      return true;
+    return add_contact_forces<Law>(i, c, p, dt, force, torque, thread, sink);
+  }
+
+ private:
+  template <class Law, class Sink>
+  [[gnu::noinline]] bool add_contact_forces(std::size_t i, const Vec3& c, const dem::Particles& p, double dt,
+                                            Vec3& force, Vec3& torque, int thread, Sink& sink) {
     const Mat3& Q = pose_.orientation;
-    const Vec3 x = p.position(i);
-    const Vec3 c = Q.transpose() * x;  // ball centre in the pot frame
     const double r = p.radius[i], R = pot_.radius(), half_length = 0.5 * pot_.length;
     const std::size_t base = i * static_cast<std::size_t>(history_.slots_per_ball);
     bool inside = true;
@@ -121,7 +136,6 @@ class PotWalls {
     return inside;
   }
 
- private:
   const PotGeometry pot_;
   PotMotion motion_;
   const dem::ContactParams params_;

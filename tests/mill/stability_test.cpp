@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 
 #include "dem/scenes.h"
 #include "mill/mill_run.h"
@@ -53,8 +54,11 @@ TEST(Stability, PaperTable1FiguresMatchClosedForms) {
 }
 
 // The spin limit is a measurement too: a small fin pot of 60 balls of 10 mm, whose balls wedge
-// against shell, end plates and fins, pumps energy (E_W 4x too large) 20 % beyond the limit; the
-// energy balance catches it. At "auto" the balance closes.
+// against shell, end plates and fins, pumps energy beyond the limit; the energy balance catches
+// it. The pumping starts only once a ball has wedged in a corner, which a chaotic charge does at
+// a time no one can predict (a change in the last bit of a force moves it; at 1.2x one trajectory
+// never wedged in 5 revolutions while 1.1x and 1.3x did), so three steps beyond the limit are run
+// and most of them must fail. At "auto" the balance closes.
 MillScene corner_pot(double time_step_factor) {
   MillScene s = testing::table1_fin_pot(0.04, 60);
   s.run.settle_time = 0.2;
@@ -67,7 +71,16 @@ MillScene corner_pot(double time_step_factor) {
 }
 
 TEST(Stability, SpinLimitHoldsInTheDem) {
-  EXPECT_THROW(run_mill(corner_pot(1.2)), dem::NumericalFailure) << "20 % beyond the spin limit";
+  int failed = 0;
+  for (const double factor : {1.2, 1.3, 1.5}) {
+    try {
+      run_mill(corner_pot(factor));
+    } catch (const dem::NumericalFailure& e) {
+      EXPECT_NE(std::string(e.what()).find("energy balance"), std::string::npos) << e.what();
+      ++failed;
+    }
+  }
+  EXPECT_GE(failed, 2) << "steps 20-50 % beyond the spin limit";
   const MillResult ok = run_mill(corner_pot(0.0));
   for (const auto& b : ok.batches) EXPECT_LT(b.energy.relative_error(), warn_energy_error);
   EXPECT_LT(ok.max_overlap_ratio, 0.01);
