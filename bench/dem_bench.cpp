@@ -1,21 +1,28 @@
 // Throughput of the DEM step on a dense settled bed of 15 mm balls (paper Table 1 materials) in
 // a box: particle-steps per second, contacts per particle and nanoseconds per contact, at 1 and
-// 2 threads. The bed is settled once per configuration, outside the timed loop.
+// 2 threads, with the rebuild interval and share and the heap per ball. The bed is settled once
+// per law and size (shared by the thread counts), outside the timed loop.
 //
 //   build/bench/dem_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
+#include <malloc.h>
+
+#include <map>
+#include <memory>
 #include <random>
 
 #include "dem/contact_params.h"
 #include "dem/engine.h"
 #include "dem/plane_walls.h"
+#include "dem/restitution.h"
 
 namespace {
 
 using namespace millopt::dem;
 
 constexpr double radius = 0.0075, density = 3452.0;
+constexpr double time_step = 4e-6;  // stable for both laws at Table 1 stiffness in a dense bed [s]
 
 Particles lattice_bed(int per_side, double box) {
   Particles p;
@@ -32,27 +39,68 @@ Particles lattice_bed(int per_side, double box) {
   return p;
 }
 
+// Heap in use [bytes], small blocks and mmapped large ones.
+std::size_t heap_in_use() {
+  const struct mallinfo2 m = mallinfo2();
+  return m.uordblks + m.hblkhd;
+}
+
+ContactParams bed_contact() { return make_contact_params({3.5e8, 0.23}, {3.5e8, 0.23}, 0.8, 1.0); }
+
+// One settled bed per law and size, shared by the thread counts (settling takes seconds).
+struct Bed {
+  Particles particles;
+  std::unique_ptr<PlaneWalls> walls;
+  std::size_t bytes = 0;  // particles and walls [bytes]
+  double time = 0.0;      // [s] where the last engine left the clock
+};
+
 template <class Law>
-void dense_bed(benchmark::State& state) {
-  const int per_side = static_cast<int>(state.range(0));
-  const int threads = static_cast<int>(state.range(1));
+Bed& settled_bed(int per_side) {
+  static std::map<int, std::unique_ptr<Bed>> cache;
+  auto& bed = cache[per_side];
+  if (bed) return *bed;
+  bed = std::make_unique<Bed>();
+  const std::size_t before = heap_in_use();
   const double box = per_side * 2.1 * radius + 2.4 * radius;
-  Particles p = lattice_bed(per_side, box);
-  const ContactParams c = make_contact_params({3.5e8, 0.23}, {3.5e8, 0.23}, 0.8, 1.0);
+  bed->particles = lattice_bed(per_side, box);
   std::vector<PlaneWall> walls = {{Vec3(1, 0, 0), 0.0}, {Vec3(-1, 0, 0), -box}, {Vec3(0, 1, 0), 0.0},
                                   {Vec3(0, 0, 1), 0.0}, {Vec3(0, 0, -1), -box}};
-  PlaneWalls boundary(walls, c, p.size());
+  bed->walls = std::make_unique<PlaneWalls>(walls, bed_contact(), bed->particles.size());
   NullImpactSink sink;
   EngineSettings s;
-  s.time_step = 4e-6;  // stable for the linear law at Table 1 stiffness in a dense bed
+  s.time_step = time_step;
+  s.threads = 2;
+  {
+    Engine<Law, PlaneWalls, NullImpactSink> settle(s, bed_contact(), bed->particles, *bed->walls, sink);
+    settle.run(60000);  // fall and settle: 0.24 s
+    bed->time = settle.time();
+  }
+  bed->bytes = heap_in_use() - before;
+  return *bed;
+}
+
+template <class Law>
+void dense_bed(benchmark::State& state) {
+  const int threads = static_cast<int>(state.range(1));
+  Bed& bed = settled_bed<Law>(static_cast<int>(state.range(0)));
+  const std::size_t before = heap_in_use();
+  NullImpactSink sink;
+  EngineSettings s;
+  s.time_step = time_step;
   s.threads = threads;
-  Engine<Law, PlaneWalls, NullImpactSink> engine(s, c, p, boundary, sink);
-  engine.run(60000);  // fall and settle: 0.24 s
+  s.start_time = bed.time;
+  Engine<Law, PlaneWalls, NullImpactSink> engine(s, bed_contact(), bed.particles, *bed.walls, sink);
+  engine.run(200);  // rebuild the list and the contacts' springs
+  const std::size_t engine_bytes = heap_in_use() - before;
   const long steps = 2000;
   const long builds0 = engine.neighbours().builds();
+  const StageTimes t0 = engine.stage_times();
   for (auto _ : state) engine.run(steps);
+  const StageTimes t1 = engine.stage_times();
+  bed.time = engine.time();
   const double contacts = static_cast<double>(engine.touching_pairs());
-  const double n = static_cast<double>(p.size());
+  const double n = static_cast<double>(bed.particles.size());
   state.counters["balls"] = n;
   state.counters["particle_steps_per_s"] =
       benchmark::Counter(n * static_cast<double>(steps), benchmark::Counter::kIsIterationInvariantRate);
@@ -62,6 +110,61 @@ void dense_bed(benchmark::State& state) {
   state.counters["steps_per_rebuild"] =
       static_cast<double>(steps * static_cast<long>(state.iterations())) /
       std::max(1.0, static_cast<double>(engine.neighbours().builds() - builds0));
+  state.counters["share_neighbours"] = (t1.neighbours - t0.neighbours) / (t1.total() - t0.total());
+  state.counters["bytes_per_ball"] = static_cast<double>(bed.bytes + engine_bytes) / n;
+}
+
+// Ball-count scaling on a workload whose density does not depend on the count: a simple cubic
+// lattice of per_side^3 balls at a spacing 0.01 % below the diameter (six touching neighbours
+// each) in a box that fits it, without gravity, with random velocities of a few cm/s, under the
+// reference physics (Hertz-Mindlin, e = 0.2, dt = 10 us). A mill cannot serve here: a larger pot
+// holds a deeper bed, with more contacts per ball.
+void box_scaling(benchmark::State& state) {
+  const int per_side = static_cast<int>(state.range(0)), threads = static_cast<int>(state.range(1));
+  const std::size_t before = heap_in_use();
+  Particles p;
+  std::mt19937 rng(2);
+  std::uniform_real_distribution<double> speed(-0.05, 0.05);
+  const double spacing = 2.0 * radius * (1.0 - 1e-4), box = (per_side - 1) * spacing + 2.0 * radius;
+  for (int ix = 0; ix < per_side; ++ix)
+    for (int iy = 0; iy < per_side; ++iy)
+      for (int iz = 0; iz < per_side; ++iz) {
+        const std::size_t i = p.add_sphere(Vec3(radius + ix * spacing, radius + iy * spacing, radius + iz * spacing), radius, density);
+        p.set_velocity(i, Vec3(speed(rng), speed(rng), speed(rng)));
+      }
+  std::vector<PlaneWall> walls;
+  for (int k = 0; k < 3; ++k) {
+    walls.push_back({Vec3::Unit(k), 0.0});
+    walls.push_back({-Vec3::Unit(k), -box});
+  }
+  const double zeta = damping_ratio_for_restitution(ContactLaw::hertz_mindlin, 0.2);
+  const ContactParams c = make_contact_params({3.5e8, 0.23}, {3.5e8, 0.23}, 0.8, zeta);
+  PlaneWalls boundary(walls, c, p.size());
+  NullImpactSink sink;
+  EngineSettings s;
+  s.time_step = 1e-5;
+  s.threads = threads;
+  s.gravity = Vec3::Zero();
+  Engine<HertzMindlin, PlaneWalls, NullImpactSink> engine(s, c, p, boundary, sink);
+  engine.run(300);
+  const double bytes = static_cast<double>(heap_in_use() - before);
+  const long steps = std::max(20L, static_cast<long>(2e6 / static_cast<double>(p.size())));
+  const long builds0 = engine.neighbours().builds();
+  const StageTimes t0 = engine.stage_times();
+  for (auto _ : state) engine.run(steps);
+  const StageTimes t1 = engine.stage_times();
+  const double n = static_cast<double>(p.size()), contacts = static_cast<double>(engine.touching_pairs());
+  state.counters["balls"] = n;
+  state.counters["particle_steps_per_s"] =
+      benchmark::Counter(n * static_cast<double>(steps), benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["ns_per_particle_step"] = benchmark::Counter(
+      1e-9 * n * static_cast<double>(steps), benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  state.counters["contacts_per_particle"] = 2.0 * contacts / n;
+  state.counters["steps_per_rebuild"] =
+      static_cast<double>(steps * static_cast<long>(state.iterations())) /
+      std::max(1.0, static_cast<double>(engine.neighbours().builds() - builds0));
+  state.counters["share_neighbours"] = (t1.neighbours - t0.neighbours) / (t1.total() - t0.total());
+  state.counters["bytes_per_ball"] = bytes / n;
 }
 
 }  // namespace
@@ -69,5 +172,8 @@ void dense_bed(benchmark::State& state) {
 // 12 x 24 x 12 = 3456 balls, 1 and 2 threads.
 BENCHMARK(dense_bed<LinearVoigt>)->Args({12, 1})->Args({12, 2})->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(dense_bed<HertzMindlin>)->Args({12, 1})->Args({12, 2})->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// Args: {balls per side, threads}: 1000, 8000, 39304, 148877 balls.
+BENCHMARK(box_scaling)->ArgsProduct({{10, 20, 34, 53}, {1, 2}})->Unit(benchmark::kMillisecond)->UseRealTime();
 
 BENCHMARK_MAIN();
