@@ -264,6 +264,12 @@ MillResult run_mill(const MillScene& scene, const SnapshotSink& snapshots) {
       b.power *= r.slice_scale;
       b.swing_power *= r.slice_scale;
     }
+    // Measured: the 60 L pot without fins at 0.6 Nc (voigt, auto step, 1 + 2 revolutions) gave
+    // E_W 6.49 +- 0.08 on a 0.12 m slice against 7.08 +- 0.07 J/(kg s) for the whole pot.
+    if (!scene.pot.fins.present())
+      warn_once(r, "periodic slice of a pot without fins: the end plates it leaves out help drag a smooth charge "
+                   "(60 L pot, 0.6 Nc: E_W 8 % and power 3 % below the whole pot); check it against the whole pot "
+                   "with millopt convergence");
     return r;
   }
   const bool fins = scene.pot.fins.present();

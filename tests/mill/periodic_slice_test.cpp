@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
 
 #include "mill/filling.h"
 #include "mill/mill_run.h"
@@ -46,6 +47,26 @@ TEST(PeriodicSlice, SliceLengthDoesNotMatterAndTheWholePotAgrees) {
   // Measured: 0.9 % and 0.3 % apart (2 sampled revolutions; standard errors 1.3-2.5 %).
   EXPECT_LT(rel(slices[1].specific_impact_energy.mean, whole.specific_impact_energy.mean), 0.06);
   EXPECT_LT(rel(slices[1].power.mean, whole.power.mean), 0.05);
+}
+
+bool warns_of_smooth_slice(const MillResult& r) {
+  for (const auto& w : r.warnings)
+    if (w.find("periodic slice of a pot without fins") != std::string::npos) return true;
+  return false;
+}
+
+// A smooth pot's end plates drag its charge round; a slice leaves them out (measured on the 60 L
+// pot at 0.6 Nc: E_W 8 % low), so its result carries a warning. A pot with fins does not.
+TEST(PeriodicSlice, SmoothPotSlicesWarn) {
+  MillScene s = long_pot();
+  s.run.settle_time = 0.05;
+  s.run.warmup_revolutions = 0;
+  s.run.sample_revolutions = 1;
+  s.run.periodic_slice = 0.07;
+  s.run.threads = 1;
+  EXPECT_FALSE(warns_of_smooth_slice(run_mill(s)));
+  s.pot.fins = Fins{};
+  EXPECT_TRUE(warns_of_smooth_slice(run_mill(s)));
 }
 
 TEST(PeriodicSlice, RockingTooLongAndTooShortSlicesAreRefused) {
