@@ -1,12 +1,9 @@
 // Throughput of the DEM step on a dense settled bed of 15 mm balls (paper Table 1 materials) in
-// a box: particle-steps per second, contacts per particle and nanoseconds per contact, at 1 and
-// 2 threads, with the rebuild interval and share and the heap per ball. The bed is settled once
-// per law and size (shared by the thread counts), outside the timed loop.
+// a box, at 1 and 2 threads (counters: step_bench.h). The bed is settled once per law and size
+// (shared by the thread counts), outside the timed loop.
 //
 //   build/bench/dem_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
-
-#include <malloc.h>
 
 #include <map>
 #include <memory>
@@ -15,11 +12,13 @@
 #include "dem/contact_params.h"
 #include "dem/engine.h"
 #include "dem/plane_walls.h"
-#include "dem/restitution.h"
+#include "step_bench.h"
 
 namespace {
 
 using namespace millopt::dem;
+using millopt::bench::heap_in_use;
+using millopt::bench::time_steps;
 
 constexpr double radius = 0.0075, density = 3452.0;
 constexpr double time_step = 4e-6;  // stable for both laws at Table 1 stiffness in a dense bed [s]
@@ -37,12 +36,6 @@ Particles lattice_bed(int per_side, double box) {
                      radius, density);
   (void)box;
   return p;
-}
-
-// Heap in use [bytes], small blocks and mmapped large ones.
-std::size_t heap_in_use() {
-  const struct mallinfo2 m = mallinfo2();
-  return m.uordblks + m.hblkhd;
 }
 
 ContactParams bed_contact() { return make_contact_params({3.5e8, 0.23}, {3.5e8, 0.23}, 0.8, 1.0); }
@@ -93,25 +86,8 @@ void dense_bed(benchmark::State& state) {
   Engine<Law, PlaneWalls, NullImpactSink> engine(s, bed_contact(), bed.particles, *bed.walls, sink);
   engine.run(200);  // rebuild the list and the contacts' springs
   const std::size_t engine_bytes = heap_in_use() - before;
-  const long steps = 2000;
-  const long builds0 = engine.neighbours().builds();
-  const StageTimes t0 = engine.stage_times();
-  for (auto _ : state) engine.run(steps);
-  const StageTimes t1 = engine.stage_times();
+  time_steps(state, engine, 2000, bed.particles.size(), bed.bytes + engine_bytes);
   bed.time = engine.time();
-  const double contacts = static_cast<double>(engine.touching_pairs());
-  const double n = static_cast<double>(bed.particles.size());
-  state.counters["balls"] = n;
-  state.counters["particle_steps_per_s"] =
-      benchmark::Counter(n * static_cast<double>(steps), benchmark::Counter::kIsIterationInvariantRate);
-  state.counters["contacts_per_particle"] = 2.0 * contacts / n;
-  state.counters["ns_per_contact"] = benchmark::Counter(
-      1e-9 * contacts * static_cast<double>(steps), benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
-  state.counters["steps_per_rebuild"] =
-      static_cast<double>(steps * static_cast<long>(state.iterations())) /
-      std::max(1.0, static_cast<double>(engine.neighbours().builds() - builds0));
-  state.counters["share_neighbours"] = (t1.neighbours - t0.neighbours) / (t1.total() - t0.total());
-  state.counters["bytes_per_ball"] = static_cast<double>(bed.bytes + engine_bytes) / n;
 }
 
 // Ball-count scaling on a workload whose density does not depend on the count: a simple cubic
@@ -137,8 +113,7 @@ void box_scaling(benchmark::State& state) {
     walls.push_back({Vec3::Unit(k), 0.0});
     walls.push_back({-Vec3::Unit(k), -box});
   }
-  const double zeta = damping_ratio_for_restitution(ContactLaw::hertz_mindlin, 0.2);
-  const ContactParams c = make_contact_params({3.5e8, 0.23}, {3.5e8, 0.23}, 0.8, zeta);
+  const ContactParams c = millopt::bench::reference_contact();
   PlaneWalls boundary(walls, c, p.size());
   NullImpactSink sink;
   EngineSettings s;
@@ -147,24 +122,8 @@ void box_scaling(benchmark::State& state) {
   s.gravity = Vec3::Zero();
   Engine<HertzMindlin, PlaneWalls, NullImpactSink> engine(s, c, p, boundary, sink);
   engine.run(300);
-  const double bytes = static_cast<double>(heap_in_use() - before);
   const long steps = std::max(20L, static_cast<long>(2e6 / static_cast<double>(p.size())));
-  const long builds0 = engine.neighbours().builds();
-  const StageTimes t0 = engine.stage_times();
-  for (auto _ : state) engine.run(steps);
-  const StageTimes t1 = engine.stage_times();
-  const double n = static_cast<double>(p.size()), contacts = static_cast<double>(engine.touching_pairs());
-  state.counters["balls"] = n;
-  state.counters["particle_steps_per_s"] =
-      benchmark::Counter(n * static_cast<double>(steps), benchmark::Counter::kIsIterationInvariantRate);
-  state.counters["ns_per_particle_step"] = benchmark::Counter(
-      1e-9 * n * static_cast<double>(steps), benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
-  state.counters["contacts_per_particle"] = 2.0 * contacts / n;
-  state.counters["steps_per_rebuild"] =
-      static_cast<double>(steps * static_cast<long>(state.iterations())) /
-      std::max(1.0, static_cast<double>(engine.neighbours().builds() - builds0));
-  state.counters["share_neighbours"] = (t1.neighbours - t0.neighbours) / (t1.total() - t0.total());
-  state.counters["bytes_per_ball"] = bytes / n;
+  time_steps(state, engine, steps, p.size(), heap_in_use() - before);
 }
 
 }  // namespace

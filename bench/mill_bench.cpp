@@ -13,12 +13,9 @@
 //   build/bench/mill_bench --benchmark_filter='60L|300L' --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 //   build/bench/mill_bench --benchmark_filter=scaling --benchmark_repetitions=3 --benchmark_report_aggregates_only=true
 //
-// Counters: particle_steps_per_s; contacts_per_particle (ball-ball, both ends counted);
-// ns_per_contact (wall time per ball-ball contact-step); steps_per_rebuild; share_* (wall time of
-// each stage of the step); bytes_per_ball (heap held by the particles, the walls' history and the
-// engine with its neighbour list, after the run).
+// Counters: see step_bench.h; bytes_per_ball counts the particles, the walls' history and the
+// engine with its neighbour list.
 #include <benchmark/benchmark.h>
-#include <malloc.h>
 
 #include <algorithm>
 #include <cmath>
@@ -27,14 +24,17 @@
 
 #include "dem/contact_params.h"
 #include "dem/engine.h"
-#include "dem/restitution.h"
 #include "mill/filling.h"
 #include "mill/impact_ledger.h"
 #include "mill/pot_walls.h"
+#include "step_bench.h"
 
 namespace {
 
 using namespace millopt;
+using bench::heap_in_use;
+using bench::reference_contact;
+using bench::time_steps;
 
 constexpr double ball_diameter = 0.015, density = 3452, time_step = 1e-5;
 constexpr int max_threads = 2;
@@ -59,17 +59,6 @@ SceneSpec paper_300L_rocking() {
 SceneSpec scaled_60L(int balls) {
   const double s = std::cbrt(balls / 7870.0);
   return {{0.344 * s, 0.690 * s, mill::Fins{3, 0.020, 0.010}}, balls, {}, 0.25};
-}
-
-// Heap in use [bytes], small blocks and mmapped large ones.
-std::size_t heap_in_use() {
-  const struct mallinfo2 m = mallinfo2();
-  return m.uordblks + m.hblkhd;
-}
-
-dem::ContactParams reference_contact() {
-  const double zeta = dem::damping_ratio_for_restitution(dem::ContactLaw::hertz_mindlin, 0.2);
-  return dem::make_contact_params({3.5e8, 0.23}, {3.5e8, 0.23}, 0.8, zeta);
 }
 
 template <bool Fins, bool Rocking>
@@ -122,26 +111,8 @@ void run_scene(benchmark::State& state, Scene<Fins, Rocking>& sc) {
   engine.run(200);  // rebuild the list and the contacts' springs
   const std::size_t engine_bytes = heap_in_use() - before;
   const long steps = std::max(50L, static_cast<long>(3e6 / static_cast<double>(sc.particles.size())));
-  const long builds0 = engine.neighbours().builds();
-  const dem::StageTimes t0 = engine.stage_times();
-  for (auto _ : state) engine.run(steps);
-  const dem::StageTimes t1 = engine.stage_times();
+  time_steps(state, engine, steps, sc.particles.size(), sc.bytes + engine_bytes);
   sc.time = engine.time();
-  const double n = static_cast<double>(sc.particles.size()), contacts = static_cast<double>(engine.touching_pairs());
-  state.counters["balls"] = n;
-  state.counters["particle_steps_per_s"] =
-      benchmark::Counter(n * static_cast<double>(steps), benchmark::Counter::kIsIterationInvariantRate);
-  state.counters["contacts_per_particle"] = 2.0 * contacts / n;
-  state.counters["ns_per_contact"] = benchmark::Counter(
-      1e-9 * contacts * static_cast<double>(steps), benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
-  state.counters["steps_per_rebuild"] = static_cast<double>(steps * static_cast<long>(state.iterations())) /
-                                        std::max(1.0, static_cast<double>(engine.neighbours().builds() - builds0));
-  const double total = t1.total() - t0.total();
-  state.counters["share_integrate"] = (t1.integrate - t0.integrate) / total;
-  state.counters["share_neighbours"] = (t1.neighbours - t0.neighbours) / total;
-  state.counters["share_pairs"] = (t1.pair_forces - t0.pair_forces) / total;
-  state.counters["share_walls_finish"] = (t1.finish - t0.finish) / total;
-  state.counters["bytes_per_ball"] = static_cast<double>(sc.bytes + engine_bytes) / n;
 }
 
 void bench_60L_fins(benchmark::State& st) { run_scene(st, scene<true, false>("60L", paper_60L(true))); }

@@ -19,21 +19,6 @@ void NeighborList::set_periodic_z(double period, double lower) {
   period_lower_ = lower;
 }
 
-double NeighborList::max_displacement(const Particles& p) const {
-  if (ref_x_.size() != p.size()) return INFINITY;
-  double worst = 0.0;
-  bool finite = true;  // std::max would silently drop a NaN
-  const std::size_t n = p.size();
-#pragma omp parallel for reduction(max : worst) reduction(&& : finite) schedule(static) num_threads(threads_)
-  for (std::size_t i = 0; i < n; ++i) {
-    const double dx = p.x[i] - ref_x_[i], dy = p.y[i] - ref_y_[i], dz = p.z[i] - ref_z_[i];
-    const double d2 = dx * dx + dy * dy + dz * dz;
-    finite = finite && std::isfinite(d2);
-    worst = std::max(worst, d2);
-  }
-  return finite ? std::sqrt(worst) : NAN;
-}
-
 double NeighborList::max_displacement(const Particles& p, std::size_t lo, std::size_t hi) const {
   if (ref_x_.size() != p.size()) return INFINITY;
   double worst = 0.0;
@@ -46,8 +31,6 @@ double NeighborList::max_displacement(const Particles& p, std::size_t lo, std::s
   }
   return finite ? std::sqrt(worst) : NAN;
 }
-
-bool NeighborList::needs_rebuild(const Particles& p) const { return max_displacement(p) > 0.5 * skin_; }
 
 void NeighborList::sort_into_cells(Particles& p, std::vector<std::uint32_t>& order) {
   const std::size_t n = p.size();

@@ -36,11 +36,9 @@ class NeighborList {
   double skin() const { return skin_; }
   int threads() const { return threads_; }
 
-  // True when a particle moved more than skin/2 since the last build (or there was none).
-  bool needs_rebuild(const Particles& p) const;
-  // Largest displacement since the last build [m]; NaN when a position is not finite.
-  double max_displacement(const Particles& p) const;
-  // The same over particles [lo, hi) (serial: for a thread's own range); INFINITY before the first build.
+  // Largest displacement of particles [lo, hi) since the last build [m] (serial: for a thread's
+  // own range); NaN when a position is not finite, INFINITY before the first build. A rebuild is
+  // due when some particle has moved more than skin/2.
   double max_displacement(const Particles& p, std::size_t lo, std::size_t hi) const;
 
   // Sorts `p` into cell order, calls `on_permute(order)` so that per-particle data outside

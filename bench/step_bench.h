@@ -1,0 +1,57 @@
+#pragma once
+// What the step benchmarks share: the performance issue's reference physics, and what every
+// benchmark reports, measured the same way: the timed loop over `steps` steps per iteration, then
+// particle-steps per second, ns per particle-step, contacts per ball (both
+// ends counted), ns per ball-ball contact-step, steps per neighbour rebuild, the wall-time share
+// of each stage of the step, and the heap per ball.
+#include <benchmark/benchmark.h>
+#include <malloc.h>
+
+#include <algorithm>
+#include <cstddef>
+
+#include "dem/contact_params.h"
+#include "dem/engine.h"
+
+namespace millopt::bench {
+
+// Heap in use [bytes], small blocks and mmapped large ones.
+inline std::size_t heap_in_use() {
+  const struct mallinfo2 m = mallinfo2();
+  return m.uordblks + m.hblkhd;
+}
+
+// Table 1 materials for balls and wall, Hertz-Mindlin damped for e = 0.2, mu = 0.8.
+inline dem::ContactParams reference_contact() {
+  const double zeta = dem::damping_ratio_for_restitution(dem::ContactLaw::hertz_mindlin, 0.2);
+  return dem::make_contact_params({3.5e8, 0.23}, {3.5e8, 0.23}, 0.8, zeta);
+}
+
+// `bytes`: the heap the scene and the engine hold [bytes].
+template <class Step>
+void time_steps(benchmark::State& state, Step& engine, long steps, std::size_t balls, std::size_t bytes) {
+  using benchmark::Counter;
+  const long builds0 = engine.neighbours().builds();
+  const dem::StageTimes t0 = engine.stage_times();
+  for (auto _ : state) engine.run(steps);
+  const dem::StageTimes t1 = engine.stage_times();
+  const double n = static_cast<double>(balls), contacts = static_cast<double>(engine.touching_pairs());
+  const double per_iteration = n * static_cast<double>(steps);
+  state.counters["balls"] = n;
+  state.counters["particle_steps_per_s"] = Counter(per_iteration, Counter::kIsIterationInvariantRate);
+  state.counters["ns_per_particle_step"] =
+      Counter(1e-9 * per_iteration, Counter::kIsIterationInvariantRate | Counter::kInvert);
+  state.counters["contacts_per_particle"] = 2.0 * contacts / n;
+  state.counters["ns_per_contact"] =
+      Counter(1e-9 * contacts * static_cast<double>(steps), Counter::kIsIterationInvariantRate | Counter::kInvert);
+  state.counters["steps_per_rebuild"] = static_cast<double>(steps * static_cast<long>(state.iterations())) /
+                                        std::max(1.0, static_cast<double>(engine.neighbours().builds() - builds0));
+  const double total = t1.total() - t0.total();
+  state.counters["share_integrate"] = (t1.integrate - t0.integrate) / total;
+  state.counters["share_neighbours"] = (t1.neighbours - t0.neighbours) / total;
+  state.counters["share_pairs"] = (t1.pair_forces - t0.pair_forces) / total;
+  state.counters["share_walls_finish"] = (t1.finish - t0.finish) / total;
+  state.counters["bytes_per_ball"] = static_cast<double>(bytes) / n;
+}
+
+}  // namespace millopt::bench
