@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
-#include <tuple>
 
 namespace millopt::dem {
 
@@ -32,22 +31,34 @@ double NeighborList::max_displacement(const Particles& p, std::size_t lo, std::s
   return finite ? std::sqrt(worst) : NAN;
 }
 
-void NeighborList::sort_into_cells(Particles& p, std::vector<std::uint32_t>& order) {
+void NeighborList::sort_into_cells(Particles& p, std::vector<std::uint32_t>& order, const PermuteCallback& on_permute) {
   const std::size_t n = p.size();
   cell_size_ = 2.0 * p.max_radius() + skin_;
   if (periodic()) {
     if (period_ < 3.0 * cell_size_)
       throw std::invalid_argument("periodic length " + std::to_string(period_) + " m holds fewer than 3 neighbour cells of " +
                                   std::to_string(cell_size_) + " m");
+#pragma omp parallel for schedule(static) num_threads(threads_)
     for (std::size_t i = 0; i < n; ++i) p.z[i] -= period_ * std::floor((p.z[i] - period_lower_) / period_);
   }
+  // The bounding box, cell of each particle and the wrap are each one pass; in parallel.
   double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
   const std::vector<double>* coord[3] = {&p.x, &p.y, &p.z};
-  for (int k = 0; k < 3; ++k)
-    for (std::size_t i = 0; i < n; ++i) {
-      lo[k] = std::min(lo[k], (*coord[k])[i]);
-      hi[k] = std::max(hi[k], (*coord[k])[i]);
+#pragma omp parallel num_threads(threads_)
+  {
+    double tlo[3] = {INFINITY, INFINITY, INFINITY}, thi[3] = {-INFINITY, -INFINITY, -INFINITY};
+#pragma omp for schedule(static) nowait
+    for (std::size_t i = 0; i < n; ++i)
+      for (int k = 0; k < 3; ++k) {
+        tlo[k] = std::min(tlo[k], (*coord[k])[i]);
+        thi[k] = std::max(thi[k], (*coord[k])[i]);
+      }
+#pragma omp critical(neighbor_list_box)
+    for (int k = 0; k < 3; ++k) {  // min and max are exact: the order of the merge does not matter
+      lo[k] = std::min(lo[k], tlo[k]);
+      hi[k] = std::max(hi[k], thi[k]);
     }
+  }
   std::size_t total = 1;
   double inv[3];
   for (int k = 0; k < 3; ++k) {
@@ -66,6 +77,7 @@ void NeighborList::sort_into_cells(Particles& p, std::vector<std::uint32_t>& ord
   }
   if (total > (std::size_t{1} << 24)) throw std::runtime_error("neighbour grid too large: particles spread too far");
   cell_of_.resize(n);
+#pragma omp parallel for schedule(static) num_threads(threads_)
   for (std::size_t i = 0; i < n; ++i) {
     int c[3];
     for (int k = 0; k < 3; ++k)
@@ -79,9 +91,19 @@ void NeighborList::sort_into_cells(Particles& p, std::vector<std::uint32_t>& ord
   order.resize(n);
   std::vector<std::uint32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
   for (std::size_t i = 0; i < n; ++i) order[fill[cell_of_[i]]++] = static_cast<std::uint32_t>(i);
-  p.permute(order);
   std::vector<std::uint32_t> sorted_cell(n);
-  for (std::size_t k = 0; k < n; ++k) sorted_cell[k] = cell_of_[order[k]];
+  // The particles on one thread, the caller's per-particle data (a boundary's contact history,
+  // about as large) on another.
+#pragma omp parallel sections num_threads(std::min(threads_, 2))
+  {
+#pragma omp section
+    {
+      p.permute(order);
+      for (std::size_t k = 0; k < n; ++k) sorted_cell[k] = cell_of_[order[k]];
+    }
+#pragma omp section
+    if (on_permute) on_permute(order);
+  }
   cell_of_.swap(sorted_cell);
 }
 
@@ -145,6 +167,7 @@ void NeighborList::split_ranges(std::size_t n) {
     while (i < n && static_cast<double>(offsets_[i] + i) < target) ++i;
     range_[t] = i;
   }
+#pragma omp parallel for schedule(static, 1) num_threads(threads_)
   for (int t = 0; t < threads_; ++t) {
     std::size_t hi = range_[t + 1];
     for (std::size_t k = offsets_[range_[t]]; k < offsets_[range_[t + 1]]; ++k)
@@ -153,40 +176,51 @@ void NeighborList::split_ranges(std::size_t n) {
   }
 }
 
-void NeighborList::build(Particles& p, const std::function<void(const std::vector<std::uint32_t>&)>& on_permute) {
+void NeighborList::build(Particles& p, const PermuteCallback& on_permute) {
   const std::size_t n = p.size();
-  // Springs of touching pairs, keyed by caller id so they survive the reordering.
-  std::vector<std::tuple<std::uint32_t, std::uint32_t, double, double, double>> carried;
-  if (offsets_.size() == n + 1) {
-    for (std::size_t i = 0; i < n; ++i)
-      for (std::uint32_t k = offsets_[i]; k < offsets_[i + 1]; ++k)
-        if (touching[k]) carried.emplace_back(p.id[i], p.id[partner[k]], spring_x[k], spring_y[k], spring_z[k]);
-  }
+  // The old list, kept (not copied) to carry the springs of touching pairs over.
+  const bool carry = offsets_.size() == n + 1;
+  std::vector<std::uint32_t> old_offsets, old_partner;
+  std::vector<double> old_x, old_y, old_z;
+  std::vector<std::uint8_t> old_touching;
+  old_offsets.swap(offsets_);
+  old_partner.swap(partner);
+  old_x.swap(spring_x);
+  old_y.swap(spring_y);
+  old_z.swap(spring_z);
+  old_touching.swap(touching);
   std::vector<std::uint32_t> order;
-  sort_into_cells(p, order);
-  if (on_permute) on_permute(order);
+  sort_into_cells(p, order, on_permute);
   list_pairs(p);
   const std::size_t pairs = partner.size();
   spring_x.assign(pairs, 0.0);
   spring_y.assign(pairs, 0.0);
   spring_z.assign(pairs, 0.0);
   touching.assign(pairs, 0);
-  if (!carried.empty()) {
-    std::vector<std::uint32_t> index_of_id(n);
-    for (std::size_t i = 0; i < n; ++i) index_of_id[p.id[i]] = static_cast<std::uint32_t>(i);
-    for (const auto& [id_a, id_b, sx, sy, sz] : carried) {
-      std::uint32_t a = index_of_id[id_a], b = index_of_id[id_b];
-      const double sign = a < b ? 1.0 : -1.0;  // the spring belongs to the lower index's side
-      if (a > b) std::swap(a, b);
-      std::uint32_t k = offsets_[a];
-      while (k < offsets_[a + 1] && partner[k] != b) ++k;
-      // Not listed: the pair moved apart by more than the skin since it last touched, so the
-      // contact has ended and its spring is forgotten, exactly as the pair loop would have done.
-      if (k == offsets_[a + 1]) continue;
-      spring_x[k] = sign * sx;
-      spring_y[k] = sign * sy;
-      spring_z[k] = sign * sz;
-      touching[k] = 1;
+  if (carry) {
+    std::vector<std::uint32_t> new_index(n);
+#pragma omp parallel num_threads(threads_)
+    {
+#pragma omp for schedule(static)
+      for (std::size_t k = 0; k < n; ++k) new_index[order[k]] = static_cast<std::uint32_t>(k);
+      // Each old pair maps to its own new pair: the writes never meet.
+#pragma omp for schedule(static)
+      for (std::size_t old_a = 0; old_a < n; ++old_a)
+        for (std::uint32_t q = old_offsets[old_a]; q < old_offsets[old_a + 1]; ++q) {
+          if (!old_touching[q]) continue;
+          std::uint32_t a = new_index[old_a], b = new_index[old_partner[q]];
+          const double sign = a < b ? 1.0 : -1.0;  // the spring belongs to the lower index's side
+          if (a > b) std::swap(a, b);
+          std::uint32_t k = offsets_[a];
+          while (k < offsets_[a + 1] && partner[k] != b) ++k;
+          // Not listed: the pair moved apart by more than the skin since it last touched, so the
+          // contact has ended and its spring is forgotten, exactly as the pair loop would have done.
+          if (k == offsets_[a + 1]) continue;
+          spring_x[k] = sign * old_x[q];
+          spring_y[k] = sign * old_y[q];
+          spring_z[k] = sign * old_z[q];
+          touching[k] = 1;
+        }
     }
   }
   ref_x_ = p.x;

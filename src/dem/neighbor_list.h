@@ -43,7 +43,9 @@ class NeighborList {
 
   // Sorts `p` into cell order, calls `on_permute(order)` so that per-particle data outside
   // Particles follows (new index k holds old particle order[k]), and rebuilds the list.
-  void build(Particles& p, const std::function<void(const std::vector<std::uint32_t>&)>& on_permute);
+  using PermuteCallback = std::function<void(const std::vector<std::uint32_t>&)>;
+  // Runs beside the particles' own permutation, on another thread.
+  void build(Particles& p, const PermuteCallback& on_permute);
 
   // The pairs of particle i: indices [begin(i), end(i)) into partner/spring/touching.
   std::uint32_t begin(std::size_t i) const { return offsets_[i]; }
@@ -64,7 +66,7 @@ class NeighborList {
   std::vector<double> shift_z;                   // periodic z only: image shift of each pair [m]
 
  private:
-  void sort_into_cells(Particles& p, std::vector<std::uint32_t>& order);
+  void sort_into_cells(Particles& p, std::vector<std::uint32_t>& order, const PermuteCallback& on_permute);
   void list_pairs(const Particles& p);
   void split_ranges(std::size_t n);
 
