@@ -2,7 +2,8 @@
 // The DEM step, instantiated once per (contact law, boundary, impact sink) so that a scene runs
 // only the code it needs. One step, in named stages:
 //
-//   1. kick-drift   v += dt/2 a, omega += dt/2 alpha, x += dt v   (velocity Verlet, first half)
+//   1. kick-drift   v += dt/2 a, omega += dt/2 alpha, x += dt v   (velocity Verlet, first half;
+//                   after the first step of a run() call, fused into stage 4 of the step before)
 //   2. neighbours   rebuild the Verlet list when a ball moved more than skin/2
 //   3. pair forces  ball-ball contacts over the half list, into per-thread accumulators
 //   4. finish       sum accumulators in thread order, add gravity and boundary forces, and kick
@@ -64,24 +65,31 @@ class Engine {
   }
 
   // Advances `steps` steps. Throws NumericalFailure on a non-finite state or a ball that left
-  // the boundary; the state is then the one of the failing step.
+  // the boundary; the state is then the one of the failing step. Between calls the velocities
+  // are those of a whole step; within a call each ball's second half kick is followed at once
+  // by the next step's first half kick and drift (stage 4 then 1, one pass over the balls).
   void run(long steps) {
     if (!initialised_) {
       rebuild();
-      evaluate_forces(false);
+      evaluate_forces(false, false);
       initialised_ = true;
     }
+    if (steps <= 0) return;
+    const double t0 = omp_get_wtime();
+    advance_clock();
+    kick_drift();
+    double moved = worst_displacement();
+    times_.integrate += omp_get_wtime() - t0;
     for (long s = 0; s < steps; ++s) {
-      double t0 = omp_get_wtime();
-      time_ += settings_.time_step;
-      ++step_;
-      const double moved = kick_drift();
-      double t1 = omp_get_wtime();
-      times_.integrate += t1 - t0;
+      const double t1 = omp_get_wtime();
       if (moved > 0.5 * list_.skin()) rebuild();
-      double t2 = omp_get_wtime();
-      times_.neighbours += t2 - t1;
-      evaluate_forces(true);
+      times_.neighbours += omp_get_wtime() - t1;
+      const bool more = s + 1 < steps;
+      evaluate_forces(true, more);
+      if (more) {
+        advance_clock();
+        moved = worst_displacement();
+      }
     }
   }
 
@@ -157,28 +165,48 @@ class Engine {
       for (auto* v : {&a.fx, &a.fy, &a.fz, &a.tx, &a.ty, &a.tz}) v->resize(p_.size());
   }
 
-  // Stage 1, with each thread's largest displacement since the last neighbour build (one pass
-  // over the positions). Returns the largest of all.
-  double kick_drift() {
-    const double dt = settings_.time_step, half = 0.5 * dt;
+  void advance_clock() {
+    time_ += settings_.time_step;
+    ++step_;
+  }
+
+  // Stage 1 on its own, at the start of a run() call.
+  void kick_drift() {
     const int T = settings_.threads;
 #pragma omp parallel num_threads(T)
     for (int t = omp_get_thread_num(); t < T; t += omp_get_num_threads()) {
-      double v2max = tallies_[t].max_speed2;
       const std::size_t lo = list_.range_begin(t), hi = list_.range_end(t);
-      for (std::size_t i = lo; i < hi; ++i) {
-        const double im = p_.inv_mass[i], ii = p_.inv_inertia[i];
-        p_.vx[i] += half * p_.fx[i] * im; p_.vy[i] += half * p_.fy[i] * im; p_.vz[i] += half * p_.fz[i] * im;
-        p_.wx[i] += half * p_.tx[i] * ii; p_.wy[i] += half * p_.ty[i] * ii; p_.wz[i] += half * p_.tz[i] * ii;
-        p_.x[i] += dt * p_.vx[i]; p_.y[i] += dt * p_.vy[i]; p_.z[i] += dt * p_.vz[i];
-        v2max = std::max(v2max, p_.vx[i] * p_.vx[i] + p_.vy[i] * p_.vy[i] + p_.vz[i] * p_.vz[i]);
-      }
-      tallies_[t].max_speed2 = v2max;
-      tallies_[t].displacement = list_.max_displacement(p_, lo, hi);
+      double v2max = tallies_[t].max_speed2, moved2 = 0.0;
+      bool finite = true;
+      for (std::size_t i = lo; i < hi; ++i) kick_drift(i, v2max, moved2, finite);
+      record_drift(t, v2max, moved2, finite);
     }
+  }
+
+  // Stage 1 for ball i: the half kick with the forces of the step before, then the drift. Tracks
+  // the largest speed and squared displacement since the last build.
+  [[gnu::always_inline]] void kick_drift(std::size_t i, double& v2max, double& moved2, bool& finite) {
+    const double dt = settings_.time_step, half = 0.5 * dt;
+    const double im = p_.inv_mass[i], ii = p_.inv_inertia[i];
+    p_.vx[i] += half * p_.fx[i] * im; p_.vy[i] += half * p_.fy[i] * im; p_.vz[i] += half * p_.fz[i] * im;
+    p_.wx[i] += half * p_.tx[i] * ii; p_.wy[i] += half * p_.ty[i] * ii; p_.wz[i] += half * p_.tz[i] * ii;
+    p_.x[i] += dt * p_.vx[i]; p_.y[i] += dt * p_.vy[i]; p_.z[i] += dt * p_.vz[i];
+    v2max = std::max(v2max, p_.vx[i] * p_.vx[i] + p_.vy[i] * p_.vy[i] + p_.vz[i] * p_.vz[i]);
+    const double d2 = list_.displacement2(p_, i);
+    finite = finite && std::isfinite(d2);
+    moved2 = std::max(moved2, d2);
+  }
+
+  void record_drift(int t, double v2max, double moved2, bool finite) {
+    tallies_[t].max_speed2 = v2max;
+    tallies_[t].displacement = finite ? std::sqrt(moved2) : NAN;
+  }
+
+  // The largest displacement since the last build over all threads; fails on a non-finite state.
+  double worst_displacement() {
     double worst = 0.0;
     bool finite = true;  // std::max would drop a NaN
-    for (int t = 0; t < T; ++t) {
+    for (int t = 0; t < settings_.threads; ++t) {
       finite = finite && std::isfinite(tallies_[t].displacement);
       worst = std::max(worst, tallies_[t].displacement);
     }
@@ -186,8 +214,9 @@ class Engine {
     return worst;
   }
 
-  // Stages 3 and 4, in one parallel region: every accumulator is complete at the barrier.
-  void evaluate_forces(bool kick) {
+  // Stages 3 and 4 (and with `drift`, stage 1 of the next step), in one parallel region: every
+  // accumulator is complete at the barrier.
+  void evaluate_forces(bool kick, bool drift) {
     const double t0 = omp_get_wtime();
     boundary_.begin_force_evaluation(time_);
     const int T = settings_.threads;
@@ -203,7 +232,7 @@ class Engine {
 #pragma omp barrier
 #pragma omp master
       t1 = omp_get_wtime();
-      for (int t = omp_get_thread_num(); t < T; t += omp_get_num_threads()) finish(t, kick);
+      for (int t = omp_get_thread_num(); t < T; t += omp_get_num_threads()) finish(t, kick, drift);
     }
     times_.pair_forces += t1 - t0;
     times_.finish += omp_get_wtime() - t1;
@@ -273,9 +302,11 @@ class Engine {
     tallies_[t].dissipated += dissipated;
   }
 
-  void finish(int t, bool kick) {
+  void finish(int t, bool kick, bool drift) {
     const double half = 0.5 * settings_.time_step;
     const Vec3 g = settings_.gravity;
+    double v2max = tallies_[t].max_speed2, moved2 = 0.0;
+    bool finite = true;
     for (std::size_t i = list_.range_begin(t); i < list_.range_end(t); ++i) {
       Vec3 f = p_.mass[i] * g, tq = Vec3::Zero();
       for (int s = 0; s <= t; ++s) {  // only threads s <= t reach below range_end(t); fixed order
@@ -294,7 +325,9 @@ class Engine {
         p_.vx[i] += half * f.x() * im; p_.vy[i] += half * f.y() * im; p_.vz[i] += half * f.z() * im;
         p_.wx[i] += half * tq.x() * ii; p_.wy[i] += half * tq.y() * ii; p_.wz[i] += half * tq.z() * ii;
       }
+      if (drift) kick_drift(i, v2max, moved2, finite);
     }
+    if (drift) record_drift(t, v2max, moved2, finite);
   }
 
   [[noreturn]] void fail_first_nonfinite() {

@@ -18,19 +18,6 @@ void NeighborList::set_periodic_z(double period, double lower) {
   period_lower_ = lower;
 }
 
-double NeighborList::max_displacement(const Particles& p, std::size_t lo, std::size_t hi) const {
-  if (ref_x_.size() != p.size()) return INFINITY;
-  double worst = 0.0;
-  bool finite = true;
-  for (std::size_t i = lo; i < hi; ++i) {
-    const double dx = p.x[i] - ref_x_[i], dy = p.y[i] - ref_y_[i], dz = p.z[i] - ref_z_[i];
-    const double d2 = dx * dx + dy * dy + dz * dz;
-    finite = finite && std::isfinite(d2);
-    worst = std::max(worst, d2);
-  }
-  return finite ? std::sqrt(worst) : NAN;
-}
-
 void NeighborList::sort_into_cells(Particles& p, std::vector<std::uint32_t>& order, const PermuteCallback& on_permute) {
   const std::size_t n = p.size();
   cell_size_ = 2.0 * p.max_radius() + skin_;

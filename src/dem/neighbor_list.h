@@ -36,10 +36,12 @@ class NeighborList {
   double skin() const { return skin_; }
   int threads() const { return threads_; }
 
-  // Largest displacement of particles [lo, hi) since the last build [m] (serial: for a thread's
-  // own range); NaN when a position is not finite, INFINITY before the first build. A rebuild is
-  // due when some particle has moved more than skin/2.
-  double max_displacement(const Particles& p, std::size_t lo, std::size_t hi) const;
+  // Squared displacement of particle i since the last build [m^2] (after the first build); NaN
+  // when its position is not finite. A rebuild is due when some particle has moved more than skin/2.
+  double displacement2(const Particles& p, std::size_t i) const {
+    const double dx = p.x[i] - ref_x_[i], dy = p.y[i] - ref_y_[i], dz = p.z[i] - ref_z_[i];
+    return dx * dx + dy * dy + dz * dz;
+  }
 
   // Sorts `p` into cell order, calls `on_permute(order)` so that per-particle data outside
   // Particles follows (new index k holds old particle order[k]), and rebuilds the list.
