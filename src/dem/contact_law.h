@@ -65,11 +65,10 @@ struct ContactForce {
 
 // One contact: normal spring-dashpot without tension, tangential spring-dashpot on the
 // accumulated displacement `spring` (u_t + r phi of Eq. 2), rotated into the current tangent
-// plane, capped by the Coulomb slider. Updates `spring` in place. m_eff and its inverse are both
-// given: the caller has each without a division.
+// plane, capped by the Coulomb slider. Updates `spring` in place.
 template <class Law>
 [[gnu::always_inline]] inline ContactForce contact_force(const ContactParams& p, const Vec3& n, double overlap, const Vec3& v_rel,
-                                  double m_eff, double inv_m_eff, double r_eff, double dt, Vec3& spring) {
+                                  double m_eff, double r_eff, double dt, Vec3& spring) {
   const Stiffness s = Law::stiffness(p, overlap, m_eff, r_eff);
   const double vn = v_rel.dot(n);
   const double fn_elastic = s.kn * overlap;
@@ -83,7 +82,7 @@ template <class Law>
   // by about zeta w dt (25 % at 8 steps per contact, measured).
   // Normal: the work of the force beyond its elastic part, (F_el - F_n) v_n dt; with the clamp
   // the elastic energy released while separating is lost too.
-  double dissipated = (fn_elastic - fn) * (vn + 0.5 * dt * fn * inv_m_eff) * dt;
+  double dissipated = (fn_elastic - fn) * (vn + 0.5 * dt * fn / m_eff) * dt;
 
   const Vec3 vt = v_rel - vn * n;
   // Rotate the stored displacement into the current tangent plane, keeping its length.
@@ -106,7 +105,7 @@ template <class Law>
     spring = s.kt > 0.0 ? Vec3(-ft / s.kt) : Vec3::Zero();
   }
   // Tangential: the work done on the contact less the change of the spring's stored energy.
-  dissipated += -(ft.dot(vt) + 1.75 * dt * ft.squaredNorm() * inv_m_eff) * dt -
+  dissipated += -(ft.dot(vt) + 1.75 * dt * ft.squaredNorm() / m_eff) * dt -
                 (0.5 * s.kt * spring.squaredNorm() - stored_before);
   return {fn * n + ft, ft, fn, clamped, dissipated};
 }

@@ -251,7 +251,7 @@ class Engine {
     double worst_overlap = max_overlap_[t], dissipated = 0.0;
     for (std::size_t i = lo; i < hi; ++i) {
       const Vec3 xi(p_.x[i], p_.y[i], p_.z[i]), vi(p_.vx[i], p_.vy[i], p_.vz[i]), wi(p_.wx[i], p_.wy[i], p_.wz[i]);
-      const double ri = p_.radius[i], mi = p_.mass[i], inv_mi = p_.inv_mass[i];
+      const double ri = p_.radius[i], mi = p_.mass[i];
       Vec3 fi = Vec3::Zero(), ti = Vec3::Zero();
       for (std::uint32_t k = list_.begin(i); k < list_.end(i); ++k) {
         const std::uint32_t j = list_.partner[k];
@@ -267,20 +267,18 @@ class Engine {
           continue;
         }
         const double dist = std::sqrt(dist2);
-        const Vec3 n = d * (1.0 / dist);  // from j towards i
+        const Vec3 n = d / dist;  // from j towards i
         const double overlap = rsum - dist;
         const Vec3 wj(p_.wx[j], p_.wy[j], p_.wz[j]);
         const Vec3 v_rel = vi - Vec3(p_.vx[j], p_.vy[j], p_.vz[j]) - (ri * wi + rj * wj).cross(n);
-        // m* = mi mj / (mi + mj) and R* = ri rj / (ri + rj) from one division; 1/m* from none.
-        const double mj = p_.mass[j], msum = mi + mj, q = 1.0 / (msum * rsum);
-        const double m_eff = mi * mj * rsum * q, r_eff = ri * rj * msum * q, inv_m_eff = inv_mi + p_.inv_mass[j];
+        const double mj = p_.mass[j], m_eff = mi * mj / (mi + mj), r_eff = ri * rj / rsum;
         if (!list_.touching[k]) {
           list_.touching[k] = 1;
           // Impact mass 2 m*: the ball mass m of paper Eq. 10 for equal balls.
           sink_.on_impact(t, ContactKind::ball_ball, 2.0 * m_eff, v_rel.dot(n), v_rel.norm());
         }
         Vec3 spring(list_.spring_x[k], list_.spring_y[k], list_.spring_z[k]);
-        const ContactForce cf = contact_force<Law>(ball_ball_, n, overlap, v_rel, m_eff, inv_m_eff, r_eff, dt, spring);
+        const ContactForce cf = contact_force<Law>(ball_ball_, n, overlap, v_rel, m_eff, r_eff, dt, spring);
         list_.spring_x[k] = spring.x(); list_.spring_y[k] = spring.y(); list_.spring_z[k] = spring.z();
         clamps += cf.clamped;
         dissipated += cf.dissipated;

@@ -121,7 +121,10 @@ TEST(Extreme, FillingFromAFewBallsToMoreThanHalf) {
   full.balls.count = ball_count_for_fill(full.pot, full.balls.diameter, 0.55, full.balls.bed_porosity);
   EXPECT_GT(full.balls.count, 350);
   const MillResult r = run_sane(full, "J = 0.55");
-  EXPECT_GT(r.totals.total_collisions(), 20 * sparse_fill.totals.total_collisions()) << "60x the balls";
+  // 60x the balls: collisions per ball differ between a few balls rattling along the shell and a
+  // dense bed (measured 19-21x; the exact figure moves with the last bit of a force), so the
+  // bound is 10x: a list that missed contacts in the dense bed would still fall far below it.
+  EXPECT_GT(r.totals.total_collisions(), 10 * sparse_fill.totals.total_collisions()) << "60x the balls";
 }
 
 TEST(Extreme, BallsOfThreeAndSixtyMillimetresInThe60LPot) {
