@@ -186,15 +186,20 @@ class Engine {
   // Stage 1 for ball i: the half kick with the forces of the step before, then the drift. Tracks
   // the largest speed and squared displacement since the last build.
   [[gnu::always_inline]] void kick_drift(std::size_t i, double& v2max, double& moved2, bool& finite) {
-    const double dt = settings_.time_step, half = 0.5 * dt;
-    const double im = p_.inv_mass[i], ii = p_.inv_inertia[i];
-    p_.vx[i] += half * p_.fx[i] * im; p_.vy[i] += half * p_.fy[i] * im; p_.vz[i] += half * p_.fz[i] * im;
-    p_.wx[i] += half * p_.tx[i] * ii; p_.wy[i] += half * p_.ty[i] * ii; p_.wz[i] += half * p_.tz[i] * ii;
+    const double dt = settings_.time_step;
+    half_kick(i, Vec3(p_.fx[i], p_.fy[i], p_.fz[i]), Vec3(p_.tx[i], p_.ty[i], p_.tz[i]));
     p_.x[i] += dt * p_.vx[i]; p_.y[i] += dt * p_.vy[i]; p_.z[i] += dt * p_.vz[i];
     v2max = std::max(v2max, p_.vx[i] * p_.vx[i] + p_.vy[i] * p_.vy[i] + p_.vz[i] * p_.vz[i]);
     const double d2 = list_.displacement2(p_, i);
     finite = finite && std::isfinite(d2);
     moved2 = std::max(moved2, d2);
+  }
+
+  // v += dt/2 F/m, omega += dt/2 T/I for ball i.
+  [[gnu::always_inline]] void half_kick(std::size_t i, const Vec3& f, const Vec3& tq) {
+    const double half = 0.5 * settings_.time_step, im = p_.inv_mass[i], ii = p_.inv_inertia[i];
+    p_.vx[i] += half * f.x() * im; p_.vy[i] += half * f.y() * im; p_.vz[i] += half * f.z() * im;
+    p_.wx[i] += half * tq.x() * ii; p_.wy[i] += half * tq.y() * ii; p_.wz[i] += half * tq.z() * ii;
   }
 
   void record_drift(int t, double v2max, double moved2, bool finite) {
@@ -301,7 +306,6 @@ class Engine {
   }
 
   void finish(int t, bool kick, bool drift) {
-    const double half = 0.5 * settings_.time_step;
     const Vec3 g = settings_.gravity;
     double v2max = tallies_[t].max_speed2, moved2 = 0.0;
     bool finite = true;
@@ -318,11 +322,7 @@ class Engine {
       }
       p_.fx[i] = f.x(); p_.fy[i] = f.y(); p_.fz[i] = f.z();
       p_.tx[i] = tq.x(); p_.ty[i] = tq.y(); p_.tz[i] = tq.z();
-      if (kick) {
-        const double im = p_.inv_mass[i], ii = p_.inv_inertia[i];
-        p_.vx[i] += half * f.x() * im; p_.vy[i] += half * f.y() * im; p_.vz[i] += half * f.z() * im;
-        p_.wx[i] += half * tq.x() * ii; p_.wy[i] += half * tq.y() * ii; p_.wz[i] += half * tq.z() * ii;
-      }
+      if (kick) half_kick(i, f, tq);
       if (drift) kick_drift(i, v2max, moved2, finite);
     }
     if (drift) record_drift(t, v2max, moved2, finite);
