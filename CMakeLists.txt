@@ -54,13 +54,7 @@ if(MILLOPT_FUZZ)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
-# Version and build facts recorded in every result file.
-execute_process(COMMAND git describe --always --dirty --tags
-                WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
-                OUTPUT_VARIABLE MILLOPT_GIT_DESCRIBE OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT MILLOPT_GIT_DESCRIBE)
-  set(MILLOPT_GIT_DESCRIBE "unknown")
-endif()
+# Version and build facts recorded in every result file; the commit is taken at every build.
 string(TOUPPER "${CMAKE_BUILD_TYPE}" _build_type_upper)
 set(MILLOPT_CXX_FLAGS "${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${_build_type_upper}}")
 configure_file(src/build_info.h.in ${CMAKE_BINARY_DIR}/generated/build_info.h @ONLY)

@@ -1,3 +1,13 @@
+set(_git_describe_cpp ${CMAKE_BINARY_DIR}/generated/git_describe.cpp)
+add_custom_target(millopt_git_describe
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DOUTPUT=${_git_describe_cpp}
+          -P ${PROJECT_SOURCE_DIR}/cmake/write_git_describe.cmake
+  BYPRODUCTS ${_git_describe_cpp}
+  COMMENT "Recording git describe")
+add_library(millopt_build_info STATIC ${_git_describe_cpp})
+target_include_directories(millopt_build_info PUBLIC ${CMAKE_BINARY_DIR}/generated)
+add_dependencies(millopt_build_info millopt_git_describe)
+
 # One library per layer; the dependency arrows point one way: cli -> io -> grinding, mill -> dem.
 add_library(millopt_dem
   dem/particles.cpp
@@ -26,7 +36,7 @@ add_library(millopt_io
   io/plot.cpp
   io/study_json.cpp
   io/journal.cpp)
-target_link_libraries(millopt_io PUBLIC millopt_mill millopt_grinding millopt_optimizer nlohmann_json::nlohmann_json)
+target_link_libraries(millopt_io PUBLIC millopt_build_info millopt_mill millopt_grinding millopt_optimizer nlohmann_json::nlohmann_json)
 
 # Reports of finished or partial runs: Markdown and self-contained HTML, figures by gnuplot.
 add_library(millopt_report
