@@ -12,7 +12,6 @@ namespace millopt::mill {
 
 namespace {
 
-double damped_limit(double zeta, double frequency) { return 2.0 * (std::sqrt(1.0 + zeta * zeta) - zeta) / frequency; }
 
 ContactTimescale timescale(const dem::ContactParams& p, dem::ContactLaw law, double m_eff, double r_eff, double v,
                            double radius, int spin_sharing) {
@@ -31,17 +30,25 @@ ContactTimescale timescale(const dem::ContactParams& p, dem::ContactLaw law, dou
     t.contact_duration = 2.9432 * delta / v;
     t.peak_overlap_ratio = delta / radius;
   }
-  t.stability_limit = damped_limit(zeta, t.frequency);
+  t.stability_limit = damped_step_limit(zeta, t.frequency);
   // Tangential stiffness (at the peak overlap for Hertz-Mindlin) on the shared spin mode.
   const double delta = t.peak_overlap_ratio * radius;
   const double kt = law == dem::ContactLaw::linear_voigt ? dem::LinearVoigt::tangential_stiffness(p, delta, r_eff)
                                                           : dem::HertzMindlin::tangential_stiffness(p, delta, r_eff);
-  const double c = 1.0 + 2.5 * spin_sharing;
-  t.spin_limit = damped_limit(zeta * std::sqrt(c), std::sqrt(c * kt / m_eff));
+  t.spin_limit = spin_mode_limit(kt, m_eff, zeta, spin_sharing);
   return t;
 }
 
 }  // namespace
+
+double damped_step_limit(double zeta, double frequency) {
+  return 2.0 * (std::sqrt(1.0 + zeta * zeta) - zeta) / frequency;
+}
+
+double spin_mode_limit(double kt, double m_eff, double zeta, int contacts) {
+  const double c = 1.0 + 2.5 * contacts;
+  return damped_step_limit(zeta * std::sqrt(c), std::sqrt(c * kt / m_eff));
+}
 
 StabilityReport analyse_stability(const MillScene& s) {
   StabilityReport r;

@@ -16,9 +16,13 @@
 //                    The mode of mass m* / (1 + 2.5 n) with the contacts' k_t and eta_t is damped
 //                    beyond critical (zeta sqrt(1 + 2.5 n)), and its explicit limit is the tightest:
 //                    n = 3 for a ball wedged against two walls and a neighbour (shell and end
-//                    plate, or a fin), n = 2 for ball-ball. Measured on a 60-ball lab pot with
-//                    10 mm Table 1 balls: limit 1.83 us; energy-pumping events at 1.95 and 2.14 us
-//                    (E_W 4x too large), none at 1.7 us.
+//                    plate, or a fin), n = 2 for ball-ball. For one contact (n = 1, a ball on a
+//                    floor) the limit is sharp in the DEM: stable at 0.97 and unstable at 1.03 of
+//                    it, linear and Hertz laws (tests/mill/stability_test.cpp). n = 3 is on the
+//                    safe side: a ball in a corner of three walls has a stiffest mode of 7.5 k_t/m,
+//                    not 8.5. In a 60-ball lab pot of 10 mm Table 1 balls (limit 1.83 us) wedged
+//                    balls pumped energy at 1.95 and 2.14 us (E_W 4x too large), none at 1.7 us;
+//                    that wedging is chaotic and does not happen in every run.
 //   Rayleigh time    pi r sqrt(rho / G) / (0.1631 nu + 0.8766), the shear-wave time of a ball.
 //   "auto"           min(0.5 x bed limit, 0.8 x spin limit, contact time / 8, 0.2 x Rayleigh time).
 #include <string>
@@ -75,6 +79,13 @@ struct StabilityReport {
   bool too_soft() const { return expected_overlap_ratio > refuse_overlap_ratio; }
   std::vector<std::string> warnings;
 };
+
+// Velocity Verlet on a spring-dashpot of frequency w and damping ratio zeta is stable for
+// dt < 2 (sqrt(1 + zeta^2) - zeta) / w [s].
+double damped_step_limit(double zeta, double frequency);
+// The step limit of the spin mode of a ball held by `contacts` tangential springs k_t [N/m] with
+// dashpots of damping ratio zeta on the reduced mass m_eff [kg] (see the spin limit above) [s].
+double spin_mode_limit(double kt, double m_eff, double zeta, int contacts);
 
 StabilityReport analyse_stability(const MillScene& scene);
 

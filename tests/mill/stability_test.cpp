@@ -53,35 +53,63 @@ TEST(Stability, PaperTable1FiguresMatchClosedForms) {
               1e-12);
 }
 
-// The spin limit is a measurement too: a small fin pot of 60 balls of 10 mm, whose balls wedge
-// against shell, end plates and fins, pumps energy beyond the limit; the energy balance catches
-// it. The pumping starts only once a ball has wedged in a corner, which a chaotic charge does at
-// a time no one can predict (a change in the last bit of a force moves it; at 1.2x one trajectory
-// never wedged in 5 revolutions while 1.1x and 1.3x did), so three steps beyond the limit are run
-// and most of them must fail. At "auto" the balance closes.
-MillScene corner_pot(double time_step_factor) {
+// The spin mode in the DEM, where it is exact: a ball at rest on a floor, pushed sideways, moves in
+// u = x + r phi (mass m / 3.5, translation plus rotation) on the tangential spring and dashpot,
+// decoupled from the normal spring. Below the closed-form limit the mode dies away and the ball
+// rolls on at 5/7 of the push (its angular momentum about the contact point is kept); beyond it
+// the mode grows until the slider slips. One ball on a flat floor has no chaos to hide behind, so
+// the limit is checked 3 % either side.
+template <class Law>
+double spin_mode_growth(double factor_of_limit) {
+  const double r = dem::testing::ball_radius, g = 9.81;
+  const auto params = dem::make_contact_params(dem::testing::table1_material(), dem::testing::table1_material(), 0.8, 1.0);
+  dem::Particles p;
+  p.add_sphere(dem::Vec3(0, r, 0), r, dem::testing::table1_density);
+  const double m = 1.0 / p.inv_mass[0];
+  // The static overlap under the ball's weight (Hertz: solve m g = K delta^1.5 by iteration).
+  double overlap = 1e-6;
+  for (int i = 0; i < 50; ++i) overlap = m * g / Law::stiffness(params, overlap, m, r).kn;
+  p.y[0] = r - overlap;
+  const dem::Stiffness s = Law::stiffness(params, overlap, m, r);
+  const double zeta = s.eta_t / (2.0 * std::sqrt(s.kt * m));
+  dem::PlaneWalls floor({{dem::Vec3(0, 1, 0), 0.0, dem::Vec3::Zero()}}, params, 1);
+  dem::NullImpactSink sink;
+  dem::EngineSettings es;
+  es.time_step = factor_of_limit * spin_mode_limit(s.kt, m, zeta, 1);
+  dem::Engine<Law, dem::PlaneWalls, dem::NullImpactSink> engine(es, params, p, floor, sink);
+  engine.run(1);
+  const double push = 1e-6;  // [m/s]: the spring stays far below the slider's cap
+  p.vx[0] = push;
+  double peak = 0;
+  for (int i = 0; i < 2000; ++i) {
+    engine.run(1);
+    if (i >= 1800) peak = std::max(peak, std::abs(p.vx[0]));
+  }
+  return peak / push;
+}
+
+TEST(Stability, SpinModeLimitIsSharpForOneContact) {
+  EXPECT_NEAR(spin_mode_growth<dem::LinearVoigt>(0.97), 5.0 / 7.0, 1e-3) << "stable: rolls on at 5/7 of the push";
+  EXPECT_GT(spin_mode_growth<dem::LinearVoigt>(1.03), 10.0) << "unstable just beyond the limit";
+  EXPECT_NEAR(spin_mode_growth<dem::HertzMindlin>(0.97), 5.0 / 7.0, 1e-3);
+  EXPECT_GT(spin_mode_growth<dem::HertzMindlin>(1.03), 10.0);
+}
+
+// Several contacts share a ball's spin; the limit takes three (1 + 2.5 n = 8.5) for a wall contact.
+// That is conservative: the stiffest mode of a ball in a corner of three perpendicular walls has
+// 7.5 k_t / m (eigenvalues of the 6 x 6 stiffness and mass, tangential and normal springs), and
+// such a ball stays at rest up to 1.5 x that limit in the DEM. In a small fin pot of 60 balls the
+// energy balance stopped runs at 1.2-1.5 x the limit once a ball had wedged, but the wedging is
+// chaotic (a change in the last bit of a force moves it, and 1.7-2.5 x ran through), so it cannot
+// be a test. What is tested in the pot: at "auto" the energy balance closes.
+TEST(Stability, AutoStepClosesTheEnergyBalanceInAFinPot) {
   MillScene s = testing::table1_fin_pot(0.04, 60);
   s.run.settle_time = 0.2;
   s.run.warmup_revolutions = 1;
   s.run.sample_revolutions = 5;
   s.run.time_step = 1e-6;
-  const StabilityReport r = analyse_stability(s);
-  s.run.time_step = time_step_factor > 0 ? time_step_factor * r.spin_limit : r.auto_time_step;
-  return s;
-}
-
-TEST(Stability, SpinLimitHoldsInTheDem) {
-  int failed = 0;
-  for (const double factor : {1.2, 1.3, 1.5}) {
-    try {
-      run_mill(corner_pot(factor));
-    } catch (const dem::NumericalFailure& e) {
-      EXPECT_NE(std::string(e.what()).find("energy balance"), std::string::npos) << e.what();
-      ++failed;
-    }
-  }
-  EXPECT_GE(failed, 2) << "steps 20-50 % beyond the spin limit";
-  const MillResult ok = run_mill(corner_pot(0.0));
+  s.run.time_step = analyse_stability(s).auto_time_step;
+  const MillResult ok = run_mill(s);
   for (const auto& b : ok.batches) EXPECT_LT(b.energy.relative_error(), warn_energy_error);
   EXPECT_LT(ok.max_overlap_ratio, 0.01);
 }
