@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <numbers>
+#include <string>
+#include <utility>
 
 #include "grinding/kinetics.h"
 
@@ -128,18 +130,21 @@ io::PlotSpec error_against_wall_time(const std::vector<mill::Rung>& rungs) {
   io::PlotSpec spec = io::plot_spec("Error of E_W and power against wall time (one scene)", "wall time [s]",
                                     "relative error (max of |deviation| and standard error) [-]");
   spec.log_x = spec.log_y = true;
-  io::Series ew = io::point_series("E_W, sampling axis"), pw = io::point_series("power, sampling axis");
-  io::Series ew_dt = io::point_series("E_W, time-step axis"), pw_dt = io::point_series("power, time-step axis");
-  for (const auto& g : rungs) {
-    if (g.reference || g.sample_revolutions < 2) continue;
-    const bool sampling = g.axis == "sampling";
-    (sampling ? ew : ew_dt).x.push_back(g.wall_time);
-    (sampling ? ew : ew_dt).y.push_back(std::max(g.energy_relative_error, 1e-4));
-    (sampling ? pw : pw_dt).x.push_back(g.wall_time);
-    (sampling ? pw : pw_dt).y.push_back(std::max(g.power_relative_error, 1e-4));
+  // One pair of series (E_W, power) per axis of the ladder, in the ladder's order.
+  const std::pair<const char*, const char*> axes[] = {{"sampling", "sampling axis"}, {"time_step", "time-step axis"},
+                                                      {"slice", "slice axis"}};
+  for (const auto& [axis, label] : axes) {
+    io::Series ew = io::point_series(std::string("E_W, ") + label), pw = io::point_series(std::string("power, ") + label);
+    for (const auto& g : rungs) {
+      if (g.axis != axis || g.reference || g.sample_revolutions < 2) continue;
+      ew.x.push_back(g.wall_time);
+      ew.y.push_back(std::max(g.energy_relative_error, 1e-4));
+      pw.x.push_back(g.wall_time);
+      pw.y.push_back(std::max(g.power_relative_error, 1e-4));
+    }
+    for (auto* series : {&ew, &pw})
+      if (!series->x.empty()) spec.series.push_back(*series);
   }
-  for (auto* s : {&ew, &pw, &ew_dt, &pw_dt})
-    if (!s->x.empty()) spec.series.push_back(*s);
   return spec;
 }
 

@@ -55,5 +55,26 @@ TEST(Charts, ValueWithErrorShowsTwoSignificantDigitsOfTheError) {
   EXPECT_EQ(value_pm(9.75, 0.0), "9.75 (one batch: no error estimate)");
 }
 
+// Each axis of a convergence ladder is its own pair of series, so a slice is never drawn as a
+// time step; references and one-sample rungs (no error to draw) are left out.
+TEST(Charts, ErrorAgainstWallTimeHasOneSeriesPairPerAxis) {
+  std::vector<mill::Rung> rungs(5);
+  rungs[0].axis = "sampling", rungs[0].sample_revolutions = 2, rungs[0].wall_time = 10, rungs[0].energy_relative_error = 0.03;
+  rungs[1].axis = "sampling", rungs[1].sample_revolutions = 1, rungs[1].wall_time = 5;
+  rungs[2].axis = "time_step", rungs[2].sample_revolutions = 2, rungs[2].wall_time = 20;
+  rungs[3].axis = "slice", rungs[3].sample_revolutions = 2, rungs[3].wall_time = 3, rungs[3].power_relative_error = 0.02;
+  rungs[4].axis = "slice", rungs[4].sample_revolutions = 2, rungs[4].reference = true;
+  const io::PlotSpec spec = error_against_wall_time(rungs);
+  ASSERT_EQ(spec.series.size(), 6u);
+  EXPECT_EQ(spec.series[0].title, "E_W, sampling axis");
+  EXPECT_EQ(spec.series[0].x, std::vector<double>{10});
+  EXPECT_EQ(spec.series[0].y, std::vector<double>{0.03});
+  EXPECT_EQ(spec.series[2].title, "E_W, time-step axis");
+  EXPECT_EQ(spec.series[2].x, std::vector<double>{20});
+  EXPECT_EQ(spec.series[5].title, "power, slice axis");
+  EXPECT_EQ(spec.series[5].x, std::vector<double>{3});
+  EXPECT_EQ(spec.series[5].y, std::vector<double>{0.02});
+}
+
 }  // namespace
 }  // namespace millopt::report
