@@ -24,12 +24,15 @@ namespace {
 
 struct Site { dem::Vec3 x; double key; };
 
-// Sites of a lattice whose nearest neighbours are `spacing` apart, clear of shell, end plates and
-// fins by `clearance`: simple cubic, or body-centred cubic (30 % more sites) when `dense`.
-std::vector<Site> lattice_sites(const PotGeometry& pot, double spacing, double clearance, bool dense) {
+// Visits, in a fixed order (sub-lattice, z, y, x), the sites of a lattice whose nearest
+// neighbours are `spacing` apart and that clear shell, end plates and fins by `clearance`:
+// simple cubic, or body-centred cubic (30 % more sites) when `dense`. visit(c, row) gets the site
+// and its lattice row (sub-lattice and y index; rows rise with the index within a sub-lattice) and
+// returns false to stop. Nothing is stored: a large pot with a small charge costs no memory.
+template <class Visit>
+void for_each_lattice_site(const PotGeometry& pot, double spacing, double clearance, bool dense, Visit&& visit) {
   const double R = pot.radius(), half = 0.5 * pot.length;
   const double a = dense ? spacing * 2.0 / std::sqrt(3.0) : spacing;  // BCC: neighbours at sqrt(3)/2 a
-  std::vector<Site> sites;
   const int n_xy = static_cast<int>(std::floor(2 * (R - clearance) / a)) + 1;
   const int n_z = static_cast<int>(std::floor(2 * (half - clearance) / a)) + 1;
   const double x0 = -(n_xy - 1) * a / 2, z0 = -(n_z - 1) * a / 2;
@@ -51,33 +54,76 @@ std::vector<Site> lattice_sites(const PotGeometry& pot, double spacing, double c
               clear = std::hypot(du, ds) > clearance;
             }
           }
-          if (clear) sites.push_back({c, 0.0});
+          if (clear && !visit(c, static_cast<long>(sub) * n_xy + iy)) return;
         }
-  return sites;
+}
+
+struct Lattice { double spacing, jitter, clearance; };
+Lattice lattice_for(double d) { return {1.04 * d, 0.015 * d, 0.5 * d + 0.015 * d + 0.005 * d}; }
+
+// Sites of the lattice, counted up to `limit` (the count stops there).
+long count_sites(const PotGeometry& pot, const Lattice& l, bool dense, long limit) {
+  long n = 0;
+  for_each_lattice_site(pot, l.spacing, l.clearance, dense, [&](const dem::Vec3&, long) { return ++n < limit; });
+  return n;
 }
 
 }  // namespace
 
 std::vector<dem::Vec3> place_balls(const PotGeometry& pot, double d, int count, std::uint32_t seed) {
-  const double r = 0.5 * d;
-  const double spacing = 1.04 * d, jitter = 0.015 * d, clearance = r + jitter + 0.005 * d;
-  std::mt19937_64 rng(seed);
-  std::uniform_real_distribution<double> u(-jitter, jitter);
-  std::vector<Site> sites = lattice_sites(pot, spacing, clearance, false);
-  if (static_cast<int>(sites.size()) < count) sites = lattice_sites(pot, spacing, clearance, true);
-  if (static_cast<int>(sites.size()) < count)
-    throw ChargeDoesNotFit(std::to_string(count) + " balls of " + std::to_string(d * 1e3) + " mm do not fit: the pot holds " +
-                           std::to_string(sites.size()) + " at the starting lattice spacing");
-  // Lowest first; a random key breaks ties between sites of one lattice row.
-  for (auto& s : sites) {
-    s.x += dem::Vec3(u(rng), u(rng), u(rng));
-    s.key = s.x.y();
+  const Lattice l = lattice_for(d);
+  bool dense = false;
+  if (count_sites(pot, l, false, count) < count) {
+    dense = true;
+    const long n = count_sites(pot, l, true, count);
+    if (n < count)
+      throw ChargeDoesNotFit(std::to_string(count) + " balls of " + std::to_string(d * 1e3) + " mm do not fit: the pot holds " +
+                             std::to_string(n) + " at the starting lattice spacing");
   }
+  // The lowest `count` sites by jittered height are taken. Sites of rows more than two jitters
+  // above the row where the count is reached cannot be among them, so only the rows up to there
+  // are kept; every site still draws its jitter, in the same order, so the choice is the one the
+  // whole lattice would give.
+  std::vector<std::pair<double, long>> rows;  // (height, sites) per lattice row
+  std::vector<long> row_sites;
+  for_each_lattice_site(pot, l.spacing, l.clearance, dense, [&](const dem::Vec3& c, long row) {
+    if (row >= static_cast<long>(rows.size())) rows.resize(row + 1, {0.0, 0});
+    rows[row] = {c.y(), rows[row].second + 1};
+    return true;
+  });
+  std::vector<std::pair<double, long>> by_height;
+  for (const auto& r : rows)
+    if (r.second > 0) by_height.push_back(r);
+  std::sort(by_height.begin(), by_height.end());
+  double cutoff = by_height.back().first;
+  for (long total = 0; const auto& [y, n] : by_height)
+    if ((total += n) >= count) {
+      cutoff = y;
+      break;
+    }
+  cutoff += 2.0 * l.jitter + 1e-9 * d;
+
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(-l.jitter, l.jitter);
+  std::vector<Site> sites;
+  for_each_lattice_site(pot, l.spacing, l.clearance, dense, [&](const dem::Vec3& c, long) {
+    const dem::Vec3 x = c + dem::Vec3(u(rng), u(rng), u(rng));
+    if (c.y() <= cutoff) sites.push_back({x, x.y()});
+    return true;
+  });
+  // Lowest first; the jitter breaks ties between sites of one lattice row.
   std::stable_sort(sites.begin(), sites.end(), [](const Site& a, const Site& b) { return a.key < b.key; });
   std::vector<dem::Vec3> out;
   out.reserve(count);
   for (int k = 0; k < count; ++k) out.push_back(sites[k].x);
   return out;
+}
+
+bool charge_fits(const PotGeometry& pot, double d, int count, long& sites) {
+  const Lattice l = lattice_for(d);
+  sites = count_sites(pot, l, false, count);
+  if (sites < count) sites = count_sites(pot, l, true, count);
+  return sites >= count;
 }
 
 }  // namespace millopt::mill

@@ -22,6 +22,10 @@ class ChargeDoesNotFit : public std::invalid_argument {
 // Starting positions in the pot frame for `count` balls: the lowest sites (world -y, the pot at
 // rest) of a jittered cubic lattice that clear the shell, the end plates and the fins, with the
 // jitter and the tie order drawn from `seed`. Throws ChargeDoesNotFit when there are too few.
+// Memory for the charge only: the lattice is walked, never stored whole.
 std::vector<dem::Vec3> place_balls(const PotGeometry& pot, double ball_diameter, int count, std::uint32_t seed);
+// Whether place_balls would find room for `count` balls; `sites` gets the lattice's sites, counted
+// up to `count` (the walk stops there, so a large pot is checked as fast as a small one).
+bool charge_fits(const PotGeometry& pot, double ball_diameter, int count, long& sites);
 
 }  // namespace millopt::mill

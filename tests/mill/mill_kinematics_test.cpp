@@ -1,6 +1,7 @@
 // Critical speed (paper Eq. 11) and the pot's motion.
 #include <gtest/gtest.h>
 
+#include "mill/filling.h"
 #include "mill/pot_motion.h"
 #include "mill/pot_geometry.h"
 
@@ -34,6 +35,26 @@ TEST(PotMotion, TumblingAndRockingAngularVelocity) {
   // Swing amplitude: theta(t) = A sin(2 pi f (t - t0)) about world x.
   const double theta = 0.5 * std::sin(2 * M_PI * 0.2 * (t - 1.0));
   EXPECT_NEAR(std::atan2(p.axis.y() * -1.0, p.axis.z()), theta, 1e-12);
+}
+
+// A small charge in a large pot: the lowest sites, found without storing the whole lattice (a
+// 2.5 m pot of 10 mm balls has about 1e7 sites; the loader fuzzer ran out of memory on a 5 m one).
+TEST(Filling, SmallChargeInALargePotSitsAtTheBottom) {
+  PotGeometry pot;
+  pot.diameter = 2.5;
+  pot.length = 2.5;
+  long sites = 0;
+  EXPECT_TRUE(charge_fits(pot, 0.01, 100, sites));
+  EXPECT_EQ(sites, 100) << "the count stops at the charge";
+  const auto x = place_balls(pot, 0.01, 100, 1);
+  ASSERT_EQ(x.size(), 100u);
+  for (const auto& c : x) EXPECT_LT(c.y(), -1.25 + 0.03) << "in the lowest row";
+  PotGeometry small;
+  small.diameter = 0.05;
+  small.length = 0.02;
+  EXPECT_FALSE(charge_fits(small, 0.01, 1000, sites));
+  EXPECT_LT(sites, 1000);
+  EXPECT_THROW(place_balls(small, 0.01, 1000, 1), ChargeDoesNotFit);
 }
 
 }  // namespace
