@@ -103,9 +103,7 @@ void read_balls(const JsonNode& b, MillScene& s) {
   // The charge must fit the pot at the starting lattice (checked now so nothing is written).
   if (long sites = 0; !mill::charge_fits(s.pot, s.balls.diameter, s.balls.count, sites))
     b.at(b.has("count") ? "count" : "fill")
-        .fail("a charge that fits the pot: " + std::to_string(s.balls.count) + " balls of " +
-              std::to_string(s.balls.diameter * 1e3) + " mm do not fit: the pot holds " + std::to_string(sites) +
-              " at the starting lattice spacing");
+        .fail("a charge that fits the pot: " + mill::charge_does_not_fit(s.balls.diameter, s.balls.count, sites));
   s.balls.density = number_or(b, "density", s.balls.density, "a density in kg/m^3, > 0 and <= 30000",
                               [](double v) { return v > 0 && v <= 3e4; });
   s.balls.material = read_material(b, s.balls.material);

@@ -68,24 +68,26 @@ long count_sites(const PotGeometry& pot, const Lattice& l, bool dense, long limi
   return n;
 }
 
+// The lattice a charge takes: simple cubic where it holds `count`, else body-centred cubic;
+// `sites` counted up to `count`.
+struct ChargeFit { bool dense; long sites; };
+ChargeFit fit_charge(const PotGeometry& pot, const Lattice& l, int count) {
+  const long simple = count_sites(pot, l, false, count);
+  if (simple >= count) return {false, simple};
+  return {true, count_sites(pot, l, true, count)};
+}
+
 }  // namespace
 
 std::vector<dem::Vec3> place_balls(const PotGeometry& pot, double d, int count, std::uint32_t seed) {
   const Lattice l = lattice_for(d);
-  bool dense = false;
-  if (count_sites(pot, l, false, count) < count) {
-    dense = true;
-    const long n = count_sites(pot, l, true, count);
-    if (n < count)
-      throw ChargeDoesNotFit(std::to_string(count) + " balls of " + std::to_string(d * 1e3) + " mm do not fit: the pot holds " +
-                             std::to_string(n) + " at the starting lattice spacing");
-  }
+  const auto [dense, available] = fit_charge(pot, l, count);
+  if (available < count) throw ChargeDoesNotFit(charge_does_not_fit(d, count, available));
   // The lowest `count` sites by jittered height are taken. Sites of rows more than two jitters
   // above the row where the count is reached cannot be among them, so only the rows up to there
   // are kept; every site still draws its jitter, in the same order, so the choice is the one the
   // whole lattice would give.
   std::vector<std::pair<double, long>> rows;  // (height, sites) per lattice row
-  std::vector<long> row_sites;
   for_each_lattice_site(pot, l.spacing, l.clearance, dense, [&](const dem::Vec3& c, long row) {
     if (row >= static_cast<long>(rows.size())) rows.resize(row + 1, {0.0, 0});
     rows[row] = {c.y(), rows[row].second + 1};
@@ -120,10 +122,13 @@ std::vector<dem::Vec3> place_balls(const PotGeometry& pot, double d, int count, 
 }
 
 bool charge_fits(const PotGeometry& pot, double d, int count, long& sites) {
-  const Lattice l = lattice_for(d);
-  sites = count_sites(pot, l, false, count);
-  if (sites < count) sites = count_sites(pot, l, true, count);
+  sites = fit_charge(pot, lattice_for(d), count).sites;
   return sites >= count;
+}
+
+std::string charge_does_not_fit(double d, int count, long sites) {
+  return std::to_string(count) + " balls of " + std::to_string(d * 1e3) + " mm do not fit: the pot holds " +
+         std::to_string(sites) + " at the starting lattice spacing";
 }
 
 }  // namespace millopt::mill

@@ -2,6 +2,7 @@
 // Charging the pot: how many balls a filling fraction means, and where they start.
 #include <cstdint>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "dem/vec3.h"
@@ -27,5 +28,7 @@ std::vector<dem::Vec3> place_balls(const PotGeometry& pot, double ball_diameter,
 // Whether place_balls would find room for `count` balls; `sites` gets the lattice's sites, counted
 // up to `count` (the walk stops there, so a large pot is checked as fast as a small one).
 bool charge_fits(const PotGeometry& pot, double ball_diameter, int count, long& sites);
+// The message of a charge that does not fit: `count` balls against the lattice's `sites`.
+std::string charge_does_not_fit(double ball_diameter, int count, long sites);
 
 }  // namespace millopt::mill

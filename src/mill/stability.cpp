@@ -12,7 +12,6 @@ namespace millopt::mill {
 
 namespace {
 
-
 ContactTimescale timescale(const dem::ContactParams& p, dem::ContactLaw law, double m_eff, double r_eff, double v,
                            double radius, int spin_sharing) {
   ContactTimescale t;
