@@ -21,6 +21,7 @@ add_library(millopt_mill
   mill/filling.cpp
   mill/convergence.cpp
   mill/mill_run.cpp
+  mill/pot_slice.cpp
   mill/stability.cpp)
 target_link_libraries(millopt_mill PUBLIC millopt_dem)
 

@@ -14,6 +14,7 @@
 #include "io/summary_json.h"
 #include "mill/filling.h"
 #include "mill/mill_run.h"
+#include "mill/pot_slice.h"
 #include "mill/stability.h"
 
 namespace millopt::cli {
@@ -52,8 +53,10 @@ int simulate(const SimulateOptions& o) {
               st.contact_duration, st.steps_per_contact, st.rayleigh_time, st.max_impact_speed);
   if (scene.run.periodic_slice > 0) {
     const mill::MillScene slice = mill::periodic_slice_of(scene);
-    std::printf("periodic slice of %.3f m: %d balls simulated, no end plates; power scaled by %.4g to the whole pot\n",
-                scene.run.periodic_slice, slice.balls.count, static_cast<double>(scene.balls.count) / slice.balls.count);
+    std::printf("periodic slice of %.3f m: %d balls simulated, %s; power scaled by %.4g to the whole pot\n",
+                scene.run.periodic_slice, slice.balls.count,
+                scene.run.end_correction ? "then the same between end plates (end correction)" : "no end plates",
+                static_cast<double>(scene.balls.count) / slice.balls.count);
   }
   if (st.beyond_limit()) std::printf("warning: the time step exceeds the stability limit (--allow-unstable)\n");
   for (const auto& w : st.warnings) std::printf("warning: %s\n", w.c_str());

@@ -9,6 +9,7 @@
 #include "io/convergence_json.h"
 #include "mill/convergence.h"
 #include "mill/mill_run.h"
+#include "mill/pot_slice.h"
 #include "mill/filling.h"
 #include "mill/stability.h"
 
@@ -168,7 +169,7 @@ void read_target_error(const JsonNode& r, mill::RunSettings& run) {
 
 void read_run(const JsonNode& r, MillScene& s) {
   r.expect_object({"time_step", "settle_time", "warmup_revolutions", "sample_revolutions", "seed", "threads",
-                   "impact_speed", "neighbour_skin", "target_relative_error", "convergence", "periodic_slice"});
+                   "impact_speed", "neighbour_skin", "target_relative_error", "convergence", "periodic_slice", "end_correction"});
   if (r.has("convergence") && !r.has("target_relative_error"))
     r.at("convergence").fail("run.convergence only together with run.target_relative_error");
   auto& run = s.run;
@@ -200,6 +201,11 @@ void read_run(const JsonNode& r, MillScene& s) {
     run.periodic_slice = sl->number("a periodic slice length in m, at least " + std::to_string(shortest) + " (7 ball diameters)" +
                                         (L > 0 ? " and at most the pot length " + std::to_string(L) : std::string()),
                                     [&](double v) { return v >= shortest && (L <= 0 || v <= L); });
+  }
+  if (const auto ec = r.find("end_correction")) {
+    run.end_correction = ec->boolean();
+    if (run.end_correction && run.periodic_slice <= 0)
+      ec->fail("run.end_correction only together with run.periodic_slice (it corrects a slice for the end plates)");
   }
 }
 
@@ -293,6 +299,7 @@ nlohmann::json scene_to_json(const MillScene& s) {
                {"impact_speed", s.run.impact_speed == mill::ImpactSpeed::full ? "full" : "normal"},
                {"neighbour_skin", s.run.neighbour_skin}}}};
   if (s.run.periodic_slice > 0) out["run"]["periodic_slice"] = s.run.periodic_slice;
+  if (s.run.end_correction) out["run"]["end_correction"] = true;
   if (!s.snapshot_times.empty()) out["output"] = {{"snapshot_times", s.snapshot_times}};
   return out;
 }

@@ -119,11 +119,24 @@ json summary_json(const mill::MillScene& scene, const mill::MillResult& r) {
       {"stability", stability},
       {"scene", scene_to_json(scene)},
       {"provenance", provenance_json(scene.run.threads, scene.run.seed)}};
-  if (scene.run.periodic_slice > 0)
+  if (scene.run.periodic_slice > 0) {
     out["periodic_slice"] = {{"length", scene.run.periodic_slice}, {"balls_simulated", r.simulated_balls},
                              {"power_scale_to_whole_pot", r.slice_scale},
-                             {"note", "E_W is per kg of the slice's powder; power scaled to the whole pot; "
-                                      "collisions, spectrum and energy balance are the slice's"}};
+                             {"end_correction", scene.run.end_correction},
+                             {"note", scene.run.end_correction
+                                          ? "the pot counted as one capped slice (with the end plates) plus periodic ones: "
+                                            "X = (1 - f) X_periodic + f X_capped with f = 1 / power_scale_to_whole_pot, batch by "
+                                            "batch; collisions, spectrum and energy balance are both slices' together"
+                                          : "E_W is per kg of the slice's powder; power scaled to the whole pot; "
+                                            "collisions, spectrum and energy balance are the slice's"}};
+    const auto part = [](const mill::SliceFigures& f) {
+      return json{{"specific_impact_energy", f.specific_impact_energy.mean},
+                  {"specific_impact_energy_stderr", f.specific_impact_energy.stderr_},
+                  {"power", f.power.mean}, {"power_stderr", f.power.stderr_}};
+    };
+    if (r.periodic_slice) out["periodic_slice"]["periodic_part"] = part(*r.periodic_slice);
+    if (r.capped_slice) out["periodic_slice"]["capped_part"] = part(*r.capped_slice);
+  }
   return out;
 }
 

@@ -7,6 +7,7 @@
 #include <numbers>
 
 #include "mill/filling.h"
+#include "mill/pot_slice.h"
 #include "mill/pot_walls.h"
 #include "mill/stability.h"
 
@@ -232,44 +233,28 @@ Runner pick(bool fins, bool rocking) {
 
 }  // namespace
 
-MillScene periodic_slice_of(const MillScene& scene) {
-  const double slice = scene.run.periodic_slice;
-  if (scene.rocking && scene.rocking->amplitude > 0.0)
-    throw std::invalid_argument("run.periodic_slice is for tumbling mills: a rocking pot's axis swings");
-  if (slice > scene.pot.length)
-    throw std::invalid_argument("run.periodic_slice " + std::to_string(slice) + " m is longer than the pot (" +
-                                std::to_string(scene.pot.length) + " m)");
-  if (slice < min_slice_diameters * scene.balls.diameter)
-    throw std::invalid_argument("run.periodic_slice " + std::to_string(slice) + " m is shorter than " +
-                                std::to_string(static_cast<int>(min_slice_diameters)) + " ball diameters");
-  MillScene s = scene;
-  s.pot.length = slice;
-  s.pot.periodic = true;
-  s.balls.count = std::max(1, static_cast<int>(std::lround(scene.balls.count * slice / scene.pot.length)));
-  s.powder_mass = scene.powder_mass * s.balls.count / scene.balls.count;
-  s.run.periodic_slice = 0.0;
-  return s;
-}
-
 MillResult run_mill(const MillScene& scene, const SnapshotSink& snapshots) {
   if (scene.run.periodic_slice > 0.0) {
-    const MillScene slice = periodic_slice_of(scene);
-    MillResult r = run_mill(slice, snapshots);
-    r.slice_scale = static_cast<double>(scene.balls.count) / slice.balls.count;
-    for (Estimate* e : {&r.power, &r.swing_power}) {
-      e->mean *= r.slice_scale;
-      e->stderr_ *= r.slice_scale;
-    }
-    for (auto& b : r.batches) {
-      b.power *= r.slice_scale;
-      b.swing_power *= r.slice_scale;
-    }
+    const auto run_slice = [&](const MillScene& slice, const SnapshotSink& sink) {
+      MillResult r = run_mill(slice, sink);
+      r.slice_scale = static_cast<double>(scene.balls.count) / slice.balls.count;
+      for (Estimate* e : {&r.power, &r.swing_power}) {
+        e->mean *= r.slice_scale;
+        e->stderr_ *= r.slice_scale;
+      }
+      for (auto& b : r.batches) {
+        b.power *= r.slice_scale;
+        b.swing_power *= r.slice_scale;
+      }
+      return r;
+    };
+    MillResult r = run_slice(periodic_slice_of(scene), snapshots);
+    if (scene.run.end_correction) return whole_pot_from_slices(r, run_slice(capped_slice_of(scene), nullptr));
     // Measured: the 60 L pot without fins at 0.6 Nc (voigt, auto step, 1 + 2 revolutions) gave
     // E_W 6.49 +- 0.08 on a 0.12 m slice against 7.08 +- 0.07 J/(kg s) for the whole pot.
     if (!scene.pot.fins.present())
       warn_once(r, "periodic slice of a pot without fins: the end plates it leaves out help drag a smooth charge "
-                   "(60 L pot, 0.6 Nc: E_W 8 % and power 3 % below the whole pot); check it against the whole pot "
-                   "with millopt convergence");
+                   "(60 L pot, 0.6 Nc: E_W 8 % and power 3 % below the whole pot); run.end_correction puts them back");
     return r;
   }
   const bool fins = scene.pot.fins.present();

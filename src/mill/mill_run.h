@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -62,6 +63,12 @@ struct Estimate {
   double stderr_ = 0.0;  // standard error of the mean from batch means
 };
 
+// What one slice of an end-corrected run measured (pot_slice.h); power scaled to the whole pot.
+struct SliceFigures {
+  Estimate specific_impact_energy;  // [J/(kg s)]
+  Estimate power;                   // [W]
+};
+
 struct MillResult {
   Estimate specific_impact_energy;         // [J/(kg s)] with the scene's impact speed
   Estimate specific_impact_energy_normal;  // with the normal speed
@@ -86,7 +93,8 @@ struct MillResult {
   long tensile_clamps = 0;
   double contacts_per_ball = 0.0;          // at the end of the run
   int simulated_balls = 0;                 // the slice's balls when run.periodic_slice > 0
-  double slice_scale = 1.0;                // whole-pot balls / simulated balls (power is scaled by it)
+  double slice_scale = 1.0;                // whole-pot balls / balls of one slice (power is scaled by it)
+  std::optional<SliceFigures> periodic_slice, capped_slice;  // run.end_correction: the two parts
   std::vector<std::string> warnings;
 };
 
@@ -94,19 +102,10 @@ struct MillResult {
 Estimate batch_mean(std::span<const BatchRecord> batches, double BatchRecord::*field);
 
 // Runs the scene (validated by the caller). Throws dem::NumericalFailure on a blow-up and
-// ChargeDoesNotFit (filling.h) when the balls cannot be placed.
-//
-// With run.periodic_slice > 0 it simulates a slice of that length, periodic along the axis: the
-// slice holds round(count x slice / L) balls and the matching share of the powder, so E_W (per
-// kg of powder) needs no scaling, and the power is scaled by count / slice balls. The end plates'
-// collisions are left out: the slice stands for the middle of the pot (the convergence ladder
-// measures the difference). Collision counts and spectra are those of the slice. Throws
-// std::invalid_argument for a slice on a rocking mill, one longer than the pot, or one shorter
-// than 7 ball diameters (3 neighbour cells).
+// ChargeDoesNotFit (filling.h) when the balls cannot be placed. With run.periodic_slice > 0 it
+// runs a slice of the pot instead (pot_slice.h) and, with run.end_correction, a capped slice too.
+// Collision counts and spectra are then those of the simulated balls. Throws
+// std::invalid_argument for a slice that periodic_slice_of refuses.
 MillResult run_mill(const MillScene& scene, const SnapshotSink& snapshots = nullptr);
-
-inline constexpr double min_slice_diameters = 7.0;
-// The scene a periodic-slice run simulates (see above).
-MillScene periodic_slice_of(const MillScene& scene);
 
 }  // namespace millopt::mill

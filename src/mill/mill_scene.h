@@ -44,6 +44,9 @@ struct RunSettings {
   // mills only): the slice holds its share of the balls and powder, has no end plates, and the
   // power is scaled back to the whole pot. See run_mill.
   double periodic_slice = 0.0;
+  // With periodic_slice: run the slice between two end plates as well and count the pot as that
+  // capped slice plus periodic ones (pot_slice.h), so a smooth pot's end plates are not lost.
+  bool end_correction = false;
   // Length of one sampling batch in revolutions (not a scene key: short probes and tests use
   // it); a rocking mill's batches are swing periods regardless.
   double batch_revolutions = 1.0;

@@ -8,6 +8,7 @@
 
 #include "mill/filling.h"
 #include "mill/mill_run.h"
+#include "mill/pot_slice.h"
 #include "scenes.h"
 
 namespace millopt::mill {
