@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <optional>
 #include <sstream>
 
 #include "cli/exit_codes.h"
@@ -146,25 +147,40 @@ nlohmann::json evaluate_design(const optimizer::Study& study, const optimizer::D
     const mill::MillResult r = mill::run_mill(scene, [&](const mill::Snapshot& s) {
       if (!snapshot_path.empty()) io::write_file_atomically(snapshot_path, io::snapshot_csv(s, 4, true));
     });
-    const auto range = study.relation.range_of(r.specific_impact_energy.mean);
-    if (range == grinding::KpRelation::Range::far_outside)
-      throw std::invalid_argument("E_W = " + std::to_string(r.specific_impact_energy.mean) + " J/(kg s) lies more than " +
-                                  std::to_string(grinding::far_outside_factor) + "x outside the calibrated range [" +
-                                  std::to_string(study.relation.fitted_min) + ", " + std::to_string(study.relation.fitted_max) + "]");
-    const optimizer::Objectives o = optimizer::objectives_of(study, r.specific_impact_energy.mean,
-                                                             r.specific_impact_energy.stderr_, r.power.mean, scene.powder_mass);
-    rec.update({{"status", "ok"}, {"specific_impact_energy", r.specific_impact_energy.mean},
+    // What the DEM measured stands whatever the grinding model makes of it.
+    rec.update({{"specific_impact_energy", r.specific_impact_energy.mean},
                 {"specific_impact_energy_stderr", r.specific_impact_energy.stderr_}, {"power", r.power.mean},
-                {"power_stderr", r.power.stderr_}, {"swing_power", r.swing_power.mean}, {"kp", o.kp},
-                {"kp_stderr", o.kp_stderr}, {"grinding_time", o.grinding_time},
-                {"grinding_time_stderr", o.grinding_time_stderr}, {"specific_energy", o.specific_energy},
-                {"throughput", o.throughput}, {"objective", optimizer::objective_value(study, o)},
-                {"powder_mass", scene.powder_mass}, {"extrapolated", range != grinding::KpRelation::Range::inside},
-                {"sampled_time", r.sampled_time}, {"max_overlap_ratio", r.max_overlap_ratio},
+                {"power_stderr", r.power.stderr_}, {"swing_power", r.swing_power.mean},
+                {"powder_mass", scene.powder_mass}, {"sampled_time", r.sampled_time},
+                {"max_overlap_ratio", r.max_overlap_ratio},
                 {"energy_balance_relative_error", r.energy_balance.relative_error()}, {"warnings", r.warnings}});
     add_collisions(rec, r);
-    rec["feasible"] = (study.max_power <= 0 || r.power.mean <= study.max_power) &&
-                      (study.max_ball_mass <= 0 || rec["ball_mass"].get<double>() <= study.max_ball_mass);
+    const auto range = study.relation.range_of(r.specific_impact_energy.mean);
+    std::optional<optimizer::Objectives> o;
+    std::string no_prediction;
+    if (range == grinding::KpRelation::Range::far_outside) {
+      no_prediction = "E_W = " + std::to_string(r.specific_impact_energy.mean) + " J/(kg s) lies more than " +
+                      std::to_string(grinding::far_outside_factor) + "x outside the calibrated range [" +
+                      std::to_string(study.relation.fitted_min) + ", " + std::to_string(study.relation.fitted_max) +
+                      "]: no Kp or grinding time";
+    } else {
+      try {
+        o = optimizer::objectives_of(study, r.specific_impact_energy.mean, r.specific_impact_energy.stderr_, r.power.mean,
+                                     scene.powder_mass);
+      } catch (const grinding::UnreachableTarget& e) {
+        no_prediction = e.what();
+      }
+    }
+    if (!o) {
+      rec.update({{"status", "no_prediction"}, {"reason", no_prediction}, {"feasible", false}});
+    } else {
+      rec.update({{"status", "ok"}, {"kp", o->kp}, {"kp_stderr", o->kp_stderr}, {"grinding_time", o->grinding_time},
+                  {"grinding_time_stderr", o->grinding_time_stderr}, {"specific_energy", o->specific_energy},
+                  {"throughput", o->throughput}, {"objective", optimizer::objective_value(study, *o)},
+                  {"extrapolated", range != grinding::KpRelation::Range::inside}});
+      rec["feasible"] = (study.max_power <= 0 || r.power.mean <= study.max_power) &&
+                        (study.max_ball_mass <= 0 || rec["ball_mass"].get<double>() <= study.max_ball_mass);
+    }
   } catch (const dem::NumericalFailure& e) {
     rec.update({{"status", "failed"}, {"reason", e.what()}, {"feasible", false}});
   } catch (const std::invalid_argument& e) {  // charge does not fit, unreachable target, unstable step

@@ -72,6 +72,8 @@ class Evaluator {
     const std::string outcome =
         rec["status"] == "ok"
             ? std::to_string(rec["objective"].get<double>()) + (rec["feasible"] == true ? "" : " (infeasible)")
+        : rec["status"] == "no_prediction"
+            ? "E_W " + std::to_string(rec["specific_impact_energy"].get<double>()) + ", no prediction: " + rec["reason"].get<std::string>()
             : "failed: " + rec["reason"].get<std::string>();
     char line[512];
     std::snprintf(line, sizeof line, "evaluation %d of at most %d: d %.1f mm, fin %.1f mm, J %.3f, N/Nc %.3f -> %s; best %s; ETA %.0f s",

@@ -74,8 +74,15 @@ std::string summary_markdown(const optimizer::Study& st, const std::vector<nlohm
       const auto& v = r["point"][optimizer::sweep_variable_name(a.variable)];
       md << (v.is_string() ? v.get<std::string>() : a.label(v.get<double>())) << " | ";
     }
-    if (r["status"] != "ok") {
+    if (r["status"] == "failed") {
       md << "failed: " << r["reason"].get<std::string>() << " | | | | |\n";
+      continue;
+    }
+    if (r["status"] != "ok") {  // measured, but no grinding prediction
+      char row[200];
+      std::snprintf(row, sizeof row, "%.4g +- %.2g | %.4g +- %.2g | ", r["specific_impact_energy"].get<double>(),
+                    r["specific_impact_energy_stderr"].get<double>(), r["power"].get<double>(), r["power_stderr"].get<double>());
+      md << row << "no prediction: " << r["reason"].get<std::string>() << " | | |\n";
       continue;
     }
     char row[300];
@@ -120,11 +127,13 @@ int sweep(const SweepOptions& o) {
       if (evaluations.replayed() > index) continue;
       const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       const int done_now = evaluations.count() - evaluations.replayed();
+      std::string outcome = r["status"] == "failed"
+                                ? "failed: " + r["reason"].get<std::string>()
+                                : "E_W " + std::to_string(r["specific_impact_energy"].get<double>()) + " J/(kg s)";
+      if (r["status"] == "no_prediction") outcome += "; no prediction: " + r["reason"].get<std::string>();
       char line[512];
       std::snprintf(line, sizeof line, "point %d of %zu: %s -> %s; ETA %.0f s", index + 1, points.size(), key["point"].dump().c_str(),
-                    r["status"] == "ok" ? ("E_W " + std::to_string(r["specific_impact_energy"].get<double>()) + " J/(kg s)").c_str()
-                                        : ("failed: " + r["reason"].get<std::string>()).c_str(),
-                    elapsed / done_now * static_cast<double>(points.size() - evaluations.count()));
+                    outcome.c_str(), elapsed / done_now * static_cast<double>(points.size() - evaluations.count()));
       print_progress(line);
     }
   } catch (const Interrupted&) {

@@ -44,7 +44,7 @@ io::PlotSpec quantity_plot(const Records& records, const std::function<double(co
   io::PlotSpec spec;
   spec.pad = true;
   for (const auto& r : records) {
-    if (r["status"] != "ok") continue;
+    if (!r.contains(key) || !r[key].is_number()) continue;  // failed, or no grinding prediction
     const std::string g = group(r);
     auto s = std::find_if(spec.series.begin(), spec.series.end(), [&](const io::Series& t) { return t.title == g; });
     if (s == spec.series.end()) {

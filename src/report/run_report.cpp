@@ -31,6 +31,8 @@ json read_json(const std::string& path) {
 }
 
 bool ok(const json& r) { return r.value("status", "") == "ok"; }
+// E_W, power and collisions were measured (status "ok", or "no_prediction": no Kp for them).
+bool measured(const json& r) { return ok(r) || r.value("status", "") == "no_prediction"; }
 double num(const json& r, const char* key) { return r.contains(key) && r[key].is_number() ? r[key].get<double>() : NAN; }
 
 std::string design_label(const json& r) {
@@ -43,7 +45,9 @@ std::string design_label(const json& r) {
 void add_provenance(ReportDocument& doc, const Records& records, const json& provenance, const json& input) {
   std::vector<std::vector<std::string>> warnings;
   for (const auto& r : records) {
-    if (!ok(r) && r.contains("reason")) warnings.push_back({std::to_string(r["index"].get<int>()), "failed: " + r["reason"].get<std::string>()});
+    if (!ok(r) && r.contains("reason"))
+      warnings.push_back({std::to_string(r["index"].get<int>()),
+                          (measured(r) ? "no grinding prediction: " : "failed: ") + r["reason"].get<std::string>()});
     if (r.contains("warnings"))
       for (const auto& w : r["warnings"]) warnings.push_back({std::to_string(r["index"].get<int>()), w.get<std::string>()});
     if (r.value("extrapolated", false))
@@ -90,6 +94,12 @@ void add_evaluations_table(ReportDocument& doc, const Records& records, const st
                              number(num(r, "specific_energy"), 4),
                              r.contains("collision_rate_total") ? number(num(r, "collision_rate_total"), 4) : "",
                              r.contains("energy_balance_relative_error") ? number(num(r, "energy_balance_relative_error"), 2) : ""});
+    } else if (measured(r)) {
+      row.insert(row.end(), {value_pm(num(r, "specific_impact_energy"), num(r, "specific_impact_energy_stderr")),
+                             value_pm(num(r, "power"), num(r, "power_stderr")),
+                             "no prediction: " + r.value("reason", std::string("?")), "", "",
+                             r.contains("collision_rate_total") ? number(num(r, "collision_rate_total"), 4) : "",
+                             r.contains("energy_balance_relative_error") ? number(num(r, "energy_balance_relative_error"), 2) : ""});
     } else {
       row.push_back("failed: " + r.value("reason", std::string("?")));
       row.insert(row.end(), 6, "");
@@ -130,7 +140,7 @@ void add_spectra(ReportDocument& doc, Figures& fig, const Records& chosen) {
   Records with;
   std::vector<std::string> names;
   for (const auto& r : chosen)
-    if (ok(r) && r.contains("collision_spectrum")) {
+    if (measured(r) && r.contains("collision_spectrum")) {
       with.push_back(r);
       names.push_back("#" + std::to_string(r["index"].get<int>()) + ": " + design_label(r));
     }
@@ -228,7 +238,7 @@ ReportResult sweep_report(const std::string& dir, ReportDocument& doc, Figures& 
   for (const auto& r : chosen) {
     char file[64];
     std::snprintf(file, sizeof file, "/points/%03d-charge.csv", r["index"].get<int>());
-    if (!ok(r) || !fs::exists(dir + file)) continue;
+    if (!measured(r) || !fs::exists(dir + file)) continue;
     if (!heading) {
       doc.heading("Charge snapshots (cross-section, at the start of sampling)");
       heading = true;

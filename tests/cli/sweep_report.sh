@@ -40,6 +40,17 @@ cut -d, -f1-20 "$work/full/evaluations.csv" > "$work/a.csv"
 cut -d, -f1-20 "$work/part/evaluations.csv" > "$work/b.csv"
 cmp -s "$work/a.csv" "$work/b.csv" || fail "the resumed sweep differs from the uninterrupted one"
 
+# A point whose E_W lies far outside the calibration keeps what the DEM measured (E_W, power,
+# collisions) without a Kp or grinding time, and the report plots it and says why.
+"$millopt" sweep "$inputs/sweep-tiny-outside-calibration.json" --out "$work/outside" > /dev/null || fail "sweep outside the calibration exited $?"
+IFS=, read -r -a row < <(sed -n 2p "$work/outside/evaluations.csv")
+[[ ${row[1]} == no_prediction ]] || fail "point outside the calibration has status ${row[1]}, expected no_prediction"
+[[ -n ${row[11]} && -n ${row[13]} && -z ${row[15]} && -z ${row[17]} ]] ||
+  fail "point outside the calibration: E_W '${row[11]}', power '${row[13]}', Kp '${row[15]}', time '${row[17]}'"
+"$millopt" report "$work/outside" > /dev/null || fail "report of a point outside the calibration exited $?"
+[[ -s $work/outside/figures/specific_impact_energy.png ]] || fail "E_W outside the calibration not plotted"
+grep -q 'no grinding prediction: E_W = ' "$work/outside/report.md" || fail "the report does not say why there is no prediction"
+
 # Reports of the shipped optimisation and convergence runs.
 cp -r "$results/quickstart" "$work/opt"
 "$millopt" report "$work/opt" > /dev/null || fail "optimisation report exited $?"
