@@ -149,7 +149,12 @@ nlohmann::json evaluate_design(const optimizer::Study& study, const optimizer::D
     });
     // What the DEM measured stands whatever the grinding model makes of it.
     rec.update({{"specific_impact_energy", r.specific_impact_energy.mean},
-                {"specific_impact_energy_stderr", r.specific_impact_energy.stderr_}, {"power", r.power.mean},
+                {"specific_impact_energy_stderr", r.specific_impact_energy.stderr_},
+                // Both impact speeds, whichever the study chose for E_W (run.impact_speed).
+                {"specific_impact_energy_normal", r.specific_impact_energy_normal.mean},
+                {"specific_impact_energy_normal_stderr", r.specific_impact_energy_normal.stderr_},
+                {"specific_impact_energy_full", r.specific_impact_energy_full.mean},
+                {"specific_impact_energy_full_stderr", r.specific_impact_energy_full.stderr_}, {"power", r.power.mean},
                 {"power_stderr", r.power.stderr_}, {"swing_power", r.swing_power.mean},
                 {"powder_mass", scene.powder_mass}, {"sampled_time", r.sampled_time},
                 {"max_overlap_ratio", r.max_overlap_ratio},

@@ -47,6 +47,7 @@ IFS=, read -r -a row < <(sed -n 2p "$work/outside/evaluations.csv")
 [[ ${row[1]} == no_prediction ]] || fail "point outside the calibration has status ${row[1]}, expected no_prediction"
 [[ -n ${row[11]} && -n ${row[13]} && -z ${row[15]} && -z ${row[17]} ]] ||
   fail "point outside the calibration: E_W '${row[11]}', power '${row[13]}', Kp '${row[15]}', time '${row[17]}'"
+grep -q '"specific_impact_energy_full":' "$work/outside/journal.jsonl" || fail "the journal lacks the full-speed E_W"
 "$millopt" report "$work/outside" > /dev/null || fail "report of a point outside the calibration exited $?"
 [[ -s $work/outside/figures/specific_impact_energy.png ]] || fail "E_W outside the calibration not plotted"
 grep -q 'no grinding prediction: E_W = ' "$work/outside/report.md" || fail "the report does not say why there is no prediction"
