@@ -188,7 +188,7 @@ nlohmann::json evaluate_design(const optimizer::Study& study, const optimizer::D
     }
   } catch (const dem::NumericalFailure& e) {
     rec.update({{"status", "failed"}, {"reason", e.what()}, {"feasible", false}});
-  } catch (const std::invalid_argument& e) {  // charge does not fit, unreachable target, unstable step
+  } catch (const std::invalid_argument& e) {  // charge does not fit, unstable step, too soft
     rec.update({{"status", "failed"}, {"reason", e.what()}, {"feasible", false}});
   }
   rec["wall_time"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -50,8 +50,9 @@ struct Interrupted {};
 // E_W, power, Kp, time to target, specific energy, collision rates and spectrum;
 // "no_prediction" with what the DEM measured (E_W, power, collisions) but no Kp or grinding time,
 // and the reason (E_W far outside the calibration, unreachable target); or "failed" with the
-// reason (unstable step, too soft, charge does not fit, blow-up). Only "ok" is feasible. `snapshot_path` non-empty: the charge at the
-// start of sampling is written there as CSV, in the world frame.
+// reason (unstable step, too soft, charge does not fit, blow-up). Only "ok" is feasible.
+// `snapshot_path` non-empty: the charge at the start of sampling is written there as CSV, in the
+// world frame.
 nlohmann::json evaluate_design(const optimizer::Study& study, const optimizer::Design& d, mill::MillScene scene,
                                const std::string& snapshot_path = {});
 

@@ -78,17 +78,15 @@ std::string summary_markdown(const optimizer::Study& st, const std::vector<nlohm
       md << "failed: " << r["reason"].get<std::string>() << " | | | | |\n";
       continue;
     }
+    char row[300];
+    std::snprintf(row, sizeof row, "%.4g +- %.2g | %.4g +- %.2g | ", r["specific_impact_energy"].get<double>(),
+                  r["specific_impact_energy_stderr"].get<double>(), r["power"].get<double>(), r["power_stderr"].get<double>());
+    md << row;
     if (r["status"] != "ok") {  // measured, but no grinding prediction
-      char row[200];
-      std::snprintf(row, sizeof row, "%.4g +- %.2g | %.4g +- %.2g | ", r["specific_impact_energy"].get<double>(),
-                    r["specific_impact_energy_stderr"].get<double>(), r["power"].get<double>(), r["power_stderr"].get<double>());
-      md << row << "no prediction: " << r["reason"].get<std::string>() << " | | |\n";
+      md << "no prediction: " << r["reason"].get<std::string>() << " | | |\n";
       continue;
     }
-    char row[300];
-    std::snprintf(row, sizeof row, "%.4g +- %.2g | %.4g +- %.2g | %.4g +- %.2g | %.4g +- %.2g | %.4g |\n",
-                  r["specific_impact_energy"].get<double>(), r["specific_impact_energy_stderr"].get<double>(),
-                  r["power"].get<double>(), r["power_stderr"].get<double>(), r["kp"].get<double>(),
+    std::snprintf(row, sizeof row, "%.4g +- %.2g | %.4g +- %.2g | %.4g |\n", r["kp"].get<double>(),
                   r["kp_stderr"].get<double>(), r["grinding_time"].get<double>(), r["grinding_time_stderr"].get<double>(),
                   r["specific_energy"].get<double>());
     md << row;

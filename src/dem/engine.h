@@ -50,6 +50,7 @@ struct EngineSettings {
 struct StageTimes {
   double integrate = 0.0, neighbours = 0.0, pair_forces = 0.0, finish = 0.0;
   double total() const { return integrate + neighbours + pair_forces + finish; }
+  void add(const StageTimes& o) { integrate += o.integrate; neighbours += o.neighbours; pair_forces += o.pair_forces; finish += o.finish; }
 };
 
 template <class Law, class Boundary, class Sink>

@@ -64,10 +64,7 @@ MillResult whole_pot_from_slices(const MillResult& periodic, const MillResult& c
   r.stepping_wall_time += capped.stepping_wall_time;
   r.presample_wall_time += capped.presample_wall_time;
   r.particle_steps_per_second = particle_steps / r.stepping_wall_time;
-  r.stage_times.integrate += capped.stage_times.integrate;
-  r.stage_times.neighbours += capped.stage_times.neighbours;
-  r.stage_times.pair_forces += capped.stage_times.pair_forces;
-  r.stage_times.finish += capped.stage_times.finish;
+  r.stage_times.add(capped.stage_times);
   r.neighbour_builds += capped.neighbour_builds;
   r.max_overlap_ratio = std::max(r.max_overlap_ratio, capped.max_overlap_ratio);
   r.max_step_travel = std::max(r.max_step_travel, capped.max_step_travel);

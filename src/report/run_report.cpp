@@ -87,18 +87,16 @@ void add_evaluations_table(ReportDocument& doc, const Records& records, const st
                            std::to_string(r["balls"].get<int>()),
                            r.contains("time_step") ? number(num(r, "time_step") * 1e6, 3) : "",
                            r.contains("stability_limit") ? number(num(r, "time_step") / num(r, "stability_limit"), 2) : ""});
-    if (ok(r)) {
+    if (measured(r)) {
       row.insert(row.end(), {value_pm(num(r, "specific_impact_energy"), num(r, "specific_impact_energy_stderr")),
-                             value_pm(num(r, "power"), num(r, "power_stderr")), value_pm(num(r, "kp"), num(r, "kp_stderr")),
-                             value_pm(num(r, "grinding_time") / 3600, num(r, "grinding_time_stderr") / 3600),
-                             number(num(r, "specific_energy"), 4),
-                             r.contains("collision_rate_total") ? number(num(r, "collision_rate_total"), 4) : "",
-                             r.contains("energy_balance_relative_error") ? number(num(r, "energy_balance_relative_error"), 2) : ""});
-    } else if (measured(r)) {
-      row.insert(row.end(), {value_pm(num(r, "specific_impact_energy"), num(r, "specific_impact_energy_stderr")),
-                             value_pm(num(r, "power"), num(r, "power_stderr")),
-                             "no prediction: " + r.value("reason", std::string("?")), "", "",
-                             r.contains("collision_rate_total") ? number(num(r, "collision_rate_total"), 4) : "",
+                             value_pm(num(r, "power"), num(r, "power_stderr"))});
+      if (ok(r))
+        row.insert(row.end(), {value_pm(num(r, "kp"), num(r, "kp_stderr")),
+                               value_pm(num(r, "grinding_time") / 3600, num(r, "grinding_time_stderr") / 3600),
+                               number(num(r, "specific_energy"), 4)});
+      else
+        row.insert(row.end(), {"no prediction: " + r.value("reason", std::string("?")), "", ""});
+      row.insert(row.end(), {r.contains("collision_rate_total") ? number(num(r, "collision_rate_total"), 4) : "",
                              r.contains("energy_balance_relative_error") ? number(num(r, "energy_balance_relative_error"), 2) : ""});
     } else {
       row.push_back("failed: " + r.value("reason", std::string("?")));
