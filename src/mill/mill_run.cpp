@@ -69,13 +69,11 @@ void check_monitors(const Engine& engine, const char* phase, MillResult& result,
     warn_once(result, "a ball moved more than " + std::to_string(warn_step_travel).substr(0, 4) + " radii in one step");
 }
 
-// The energy balance of one batch against its bounds. The floor (1 % of the charge's kinetic
-// energy at the shell speed plus its potential energy across the pot) keeps a nearly idle charge,
-// a centrifuging one, from failing on round-off.
+// The energy balance of one batch against its bounds (its floor keeps a nearly idle charge, a
+// centrifuging one, from failing on round-off).
 template <class Engine>
-void check_energy(const Engine& engine, const EnergyBalance& b, double energy_scale, MillResult& result) {
-  const double scale = std::max(std::abs(b.pot_work), std::abs(b.dissipation)) + 0.01 * energy_scale;
-  const double error = std::abs(b.residual()) / scale;
+void check_energy(const Engine& engine, const EnergyBalance& b, MillResult& result) {
+  const double error = b.relative_error();
   if (error > stop_energy_error)
     throw dem::NumericalFailure({engine.step_count(), engine.time(), 0, "energy balance",
                                  "the pot's work and the contacts' dissipation differ by " + std::to_string(error * 100).substr(0, 5) +
@@ -190,7 +188,7 @@ MillResult run_specialised(const MillScene& scene, const SnapshotSink& snapshots
     const double e_normal = t.total_energy(ImpactSpeed::normal) * per, e_full = t.total_energy(ImpactSpeed::full) * per;
     const double energy_after = mechanical_energy(p);
     const EnergyBalance balance{(power.tumbling + power.swing) * dt, power.dissipated + engine.take_dissipation(),
-                                energy_after - energy_before};
+                                energy_after - energy_before, 0.01 * energy_scale};
     energy_before = energy_after;
     result.batches.push_back({duration, run.impact_speed == ImpactSpeed::normal ? e_normal : e_full, e_normal, e_full,
                               power.tumbling / static_cast<double>(batch_steps),
@@ -199,7 +197,7 @@ MillResult run_specialised(const MillScene& scene, const SnapshotSink& snapshots
     const double travel = engine.take_max_step_travel();
     result.max_step_travel = std::max(result.max_step_travel, travel);
     check_monitors(engine, "sampling", result, travel);
-    check_energy(engine, balance, energy_scale, result);
+    check_energy(engine, balance, result);
     result.sampled_time += duration;
   }
   result.stepping_wall_time = omp_get_wtime() - t_start;

@@ -37,11 +37,19 @@ struct EnergyBalance {
   double pot_work = 0.0;       // [J]
   double dissipation = 0.0;    // [J], > 0
   double energy_change = 0.0;  // kinetic + potential, end minus start [J]
-  void add(const EnergyBalance& o) { pot_work += o.pot_work; dissipation += o.dissipation; energy_change += o.energy_change; }
+  // Added to the scale [J] so that a nearly idle charge (a frictionless one at rest, say, whose
+  // work and losses are round-off) does not count as an error: 1 % of the charge's kinetic
+  // energy at the shell speed plus its potential energy across the pot, for a mill run.
+  double round_off_floor = 0.0;
+  void add(const EnergyBalance& o) {
+    pot_work += o.pot_work; dissipation += o.dissipation; energy_change += o.energy_change;
+    round_off_floor += o.round_off_floor;
+  }
   double residual() const { return pot_work - dissipation - energy_change; }
-  // Residual relative to the larger of the pot's work and the dissipation (0 when both are 0).
+  // Residual relative to the larger of the pot's work and the dissipation, plus the floor (0 when
+  // all are 0).
   double relative_error() const {
-    const double scale = std::max(std::abs(pot_work), std::abs(dissipation));
+    const double scale = std::max(std::abs(pot_work), std::abs(dissipation)) + round_off_floor;
     return scale > 0.0 ? std::abs(residual()) / scale : 0.0;
   }
 };
