@@ -39,6 +39,8 @@ if(MILLOPT_BUILD_BENCH)
 endif()
 
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
+# sqrt need not set errno (nothing reads it): without this gcc cannot vectorise the contact loops.
+add_compile_options(-fno-math-errno)
 if(MILLOPT_NATIVE)
   add_compile_options(-march=native)
 endif()

@@ -2,7 +2,7 @@
 // What the step benchmarks share: the performance issue's reference physics, and what every
 // benchmark reports, measured the same way: the timed loop over `steps` steps per iteration, then
 // particle-steps per second, ns per particle-step, contacts per ball (both
-// ends counted), ns per ball-ball contact-step, steps per neighbour rebuild, the wall-time share
+// ends counted), the neighbour list's pairs per ball (each pair once), ns per ball-ball contact-step, steps per neighbour rebuild, the wall-time share
 // of each stage of the step, and the heap per ball.
 #include <benchmark/benchmark.h>
 #include <malloc.h>
@@ -42,6 +42,7 @@ void time_steps(benchmark::State& state, Step& engine, long steps, std::size_t b
   state.counters["ns_per_particle_step"] =
       Counter(1e-9 * per_iteration, Counter::kIsIterationInvariantRate | Counter::kInvert);
   state.counters["contacts_per_particle"] = 2.0 * contacts / n;
+  state.counters["list_pairs_per_particle"] = static_cast<double>(engine.neighbours().pair_count()) / n;
   state.counters["ns_per_contact"] =
       Counter(1e-9 * contacts * static_cast<double>(steps), Counter::kIsIterationInvariantRate | Counter::kInvert);
   state.counters["steps_per_rebuild"] = static_cast<double>(steps * static_cast<long>(state.iterations())) /

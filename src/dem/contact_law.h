@@ -56,8 +56,8 @@ struct HertzMindlin {
 };
 
 struct ContactForce {
-  Vec3 force;          // total force on this ball [N]
-  Vec3 tangential;     // its tangential part [N] (for the torque)
+  Plain3 force;        // total force on this ball [N]
+  Plain3 tangential;   // its tangential part [N] (for the torque)
   double normal;       // normal magnitude after the no-tension clamp [N]
   bool clamped;        // the dashpot would have pulled: force set to zero
   double dissipated;   // energy the dashpots, the slider and the clamp remove in this step [J]
@@ -65,16 +65,17 @@ struct ContactForce {
 
 // One contact: normal spring-dashpot without tension, tangential spring-dashpot on the
 // accumulated displacement `spring` (u_t + r phi of Eq. 2), rotated into the current tangent
-// plane, capped by the Coulomb slider. Updates `spring` in place.
+// plane, capped by the Coulomb slider. Updates `spring` in place. Written without branches
+// (selects only) so that a loop over contacts vectorises.
 template <class Law>
-[[gnu::always_inline]] inline ContactForce contact_force(const ContactParams& p, const Vec3& n, double overlap, const Vec3& v_rel,
-                                  double m_eff, double r_eff, double dt, Vec3& spring) {
+[[gnu::always_inline]] inline ContactForce contact_force(const ContactParams& p, const Plain3& n, double overlap, const Plain3& v_rel,
+                                                         double m_eff, double r_eff, double dt, Plain3& spring) {
   const Stiffness s = Law::stiffness(p, overlap, m_eff, r_eff);
-  const double vn = v_rel.dot(n);
+  const double vn = dot(v_rel, n);
   const double fn_elastic = s.kn * overlap;
   double fn = fn_elastic - s.eta_n * vn;
   const bool clamped = fn < 0.0;
-  if (clamped) fn = 0.0;
+  fn = clamped ? 0.0 : fn;
   // Losses, for the energy balance. The forces act over the step with the full-step velocity,
   // which the pair loop does not have yet: it is estimated from the half-step one with this
   // contact's own force (the second half kick; relative tangential acceleration 7/2 F_t / m* for
@@ -84,29 +85,28 @@ template <class Law>
   // the elastic energy released while separating is lost too.
   double dissipated = (fn_elastic - fn) * (vn + 0.5 * dt * fn / m_eff) * dt;
 
-  const Vec3 vt = v_rel - vn * n;
+  const Plain3 vt = v_rel - vn * n;
   // Rotate the stored displacement into the current tangent plane, keeping its length.
-  const double len2 = spring.squaredNorm();
-  if (len2 > 0.0) {
-    spring -= spring.dot(n) * n;
-    const double new2 = spring.squaredNorm();
-    if (new2 > 0.0) spring *= std::sqrt(len2 / new2);
-  }
+  const double len2 = dot(spring, spring);
+  spring = spring - dot(spring, n) * n;
+  const double new2 = dot(spring, spring);
+  spring = (new2 > 0.0 ? std::sqrt(len2 / (new2 > 0.0 ? new2 : 1.0)) : 1.0) * spring;
   // Stored energy with the previous step's stiffness (overlap then: overlap + v_n dt), so that the
   // stored energies telescope over a contact even where the stiffness follows the overlap.
   const double stored_before = 0.5 * Law::tangential_stiffness(p, overlap + vn * dt, r_eff) * len2;
-  spring += vt * dt;
-  Vec3 ft = -s.kt * spring - s.eta_t * vt;
-  const double ft2 = ft.squaredNorm();
+  spring = spring + dt * vt;
+  Plain3 ft = -s.kt * spring - s.eta_t * vt;
+  const double ft2 = dot(ft, ft);
   const double cap = p.friction * fn;
-  if (ft2 > cap * cap) {
-    // Sliding: the slider carries mu F_n and the spring is reset to match it.
-    ft *= cap / std::sqrt(ft2);
-    spring = s.kt > 0.0 ? Vec3(-ft / s.kt) : Vec3::Zero();
-  }
+  // Sliding: the slider carries mu F_n and the spring is reset to match it.
+  const bool sliding = ft2 > cap * cap;
+  ft = (sliding ? cap / std::sqrt(sliding ? ft2 : 1.0) : 1.0) * ft;
+  const double reset = s.kt > 0.0 ? -1.0 / (s.kt > 0.0 ? s.kt : 1.0) : 0.0;
+  spring.x = sliding ? reset * ft.x : spring.x;
+  spring.y = sliding ? reset * ft.y : spring.y;
+  spring.z = sliding ? reset * ft.z : spring.z;
   // Tangential: the work done on the contact less the change of the spring's stored energy.
-  dissipated += -(ft.dot(vt) + 1.75 * dt * ft.squaredNorm() / m_eff) * dt -
-                (0.5 * s.kt * spring.squaredNorm() - stored_before);
+  dissipated += -(dot(ft, vt) + 1.75 * dt * dot(ft, ft) / m_eff) * dt - (0.5 * s.kt * dot(spring, spring) - stored_before);
   return {fn * n + ft, ft, fn, clamped, dissipated};
 }
 

@@ -27,6 +27,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "dem/contact_batch.h"
 #include "dem/contact_law.h"
 #include "dem/impact_sink.h"
 #include "dem/neighbor_list.h"
@@ -60,7 +61,8 @@ class Engine {
          Sink& sink)
       : settings_(checked(settings, particles)), ball_ball_(ball_ball), p_(particles), boundary_(boundary),
         sink_(sink), list_(settings_.skin, settings_.threads), acc_(settings_.threads),
-        clamps_(settings_.threads, 0), max_overlap_(settings_.threads, 0.0), tallies_(settings_.threads),
+        batches_(settings_.threads), clamps_(settings_.threads, 0), max_overlap_(settings_.threads, 0.0),
+        tallies_(settings_.threads),
         time_(settings_.start_time) {
     if (settings_.periodic_z > 0.0) list_.set_periodic_z(settings_.periodic_z, settings_.periodic_z_lower);
   }
@@ -175,37 +177,43 @@ class Engine {
   void kick_drift() {
     const int T = settings_.threads;
 #pragma omp parallel num_threads(T)
-    for (int t = omp_get_thread_num(); t < T; t += omp_get_num_threads()) {
-      const std::size_t lo = list_.range_begin(t), hi = list_.range_end(t);
-      double v2max = tallies_[t].max_speed2, moved2 = 0.0;
-      bool finite = true;
-      for (std::size_t i = lo; i < hi; ++i) kick_drift(i, v2max, moved2, finite);
-      record_drift(t, v2max, moved2, finite);
+    for (int t = omp_get_thread_num(); t < T; t += omp_get_num_threads()) integrate(t, 1, true);
+  }
+
+  // Over thread t's balls: `half_kicks` (0, 1 or 2) times v += dt/2 F/m and omega += dt/2 T/I,
+  // then with `drift` x += dt v, tracking the largest speed and displacement since the last build.
+  // Plain loops over the arrays, which gcc vectorises.
+  void integrate(int t, int half_kicks, bool drift) {
+    const std::size_t lo = list_.range_begin(t), hi = list_.range_end(t);
+    const double dt = settings_.time_step, kick = 0.5 * dt * half_kicks;
+    double *__restrict vx = p_.vx.data(), *__restrict vy = p_.vy.data(), *__restrict vz = p_.vz.data();
+    double *__restrict wx = p_.wx.data(), *__restrict wy = p_.wy.data(), *__restrict wz = p_.wz.data();
+    const double *__restrict fx = p_.fx.data(), *__restrict fy = p_.fy.data(), *__restrict fz = p_.fz.data();
+    const double *__restrict tx = p_.tx.data(), *__restrict ty = p_.ty.data(), *__restrict tz = p_.tz.data();
+    const double *__restrict im = p_.inv_mass.data(), *__restrict ii = p_.inv_inertia.data();
+    if (half_kicks > 0) {
+#pragma omp simd
+      for (std::size_t i = lo; i < hi; ++i) {
+        const double km = kick * im[i], ki = kick * ii[i];
+        vx[i] += km * fx[i]; vy[i] += km * fy[i]; vz[i] += km * fz[i];
+        wx[i] += ki * tx[i]; wy[i] += ki * ty[i]; wz[i] += ki * tz[i];
+      }
     }
-  }
-
-  // Stage 1 for ball i: the half kick with the forces of the step before, then the drift. Tracks
-  // the largest speed and squared displacement since the last build.
-  [[gnu::always_inline]] void kick_drift(std::size_t i, double& v2max, double& moved2, bool& finite) {
-    const double dt = settings_.time_step;
-    half_kick(i, Vec3(p_.fx[i], p_.fy[i], p_.fz[i]), Vec3(p_.tx[i], p_.ty[i], p_.tz[i]));
-    p_.x[i] += dt * p_.vx[i]; p_.y[i] += dt * p_.vy[i]; p_.z[i] += dt * p_.vz[i];
-    v2max = std::max(v2max, p_.vx[i] * p_.vx[i] + p_.vy[i] * p_.vy[i] + p_.vz[i] * p_.vz[i]);
-    const double d2 = list_.displacement2(p_, i);
-    finite = finite && std::isfinite(d2);
-    moved2 = std::max(moved2, d2);
-  }
-
-  // v += dt/2 F/m, omega += dt/2 T/I for ball i.
-  [[gnu::always_inline]] void half_kick(std::size_t i, const Vec3& f, const Vec3& tq) {
-    const double half = 0.5 * settings_.time_step, im = p_.inv_mass[i], ii = p_.inv_inertia[i];
-    p_.vx[i] += half * f.x() * im; p_.vy[i] += half * f.y() * im; p_.vz[i] += half * f.z() * im;
-    p_.wx[i] += half * tq.x() * ii; p_.wy[i] += half * tq.y() * ii; p_.wz[i] += half * tq.z() * ii;
-  }
-
-  void record_drift(int t, double v2max, double moved2, bool finite) {
+    if (!drift) return;
+    double *__restrict x = p_.x.data(), *__restrict y = p_.y.data(), *__restrict z = p_.z.data();
+    const double *__restrict x0 = list_.reference_x(), *__restrict y0 = list_.reference_y(),
+                 *__restrict z0 = list_.reference_z();
+    double v2max = tallies_[t].max_speed2, moved2 = 0.0, sum2 = 0.0;  // the sum only to catch a NaN
+#pragma omp simd reduction(max : v2max, moved2) reduction(+ : sum2)
+    for (std::size_t i = lo; i < hi; ++i) {
+      x[i] += dt * vx[i]; y[i] += dt * vy[i]; z[i] += dt * vz[i];
+      v2max = std::max(v2max, vx[i] * vx[i] + vy[i] * vy[i] + vz[i] * vz[i]);
+      const double ex = x[i] - x0[i], ey = y[i] - y0[i], ez = z[i] - z0[i], d2 = ex * ex + ey * ey + ez * ez;
+      moved2 = std::max(moved2, d2);
+      sum2 += d2;
+    }
     tallies_[t].max_speed2 = v2max;
-    tallies_[t].displacement = finite ? std::sqrt(moved2) : NAN;
+    tallies_[t].displacement = std::isfinite(sum2) ? std::sqrt(moved2) : NAN;
   }
 
   // The largest displacement since the last build over all threads; fails on a non-finite state.
@@ -247,86 +255,105 @@ class Engine {
   }
 
   // Periodic: the pair's image shift along z is added (the non-periodic step does not load it).
+  // Pass 1 of the batched pair stage (see contact_batch.h); each full batch is flushed.
   template <bool Periodic>
   void pair_forces(int t) {
     Accumulator& a = acc_[t];
     const std::size_t lo = list_.range_begin(t), hi = list_.range_end(t), span_end = list_.touch_end(t);
     for (auto* v : {&a.fx, &a.fy, &a.fz, &a.tx, &a.ty, &a.tz}) std::fill(v->begin() + lo, v->begin() + span_end, 0.0);
-    const double dt = settings_.time_step;
-    long clamps = 0;
-    double worst_overlap = max_overlap_[t], dissipated = 0.0;
-    for (std::size_t i = lo; i < hi; ++i) {
-      const Vec3 xi(p_.x[i], p_.y[i], p_.z[i]), vi(p_.vx[i], p_.vy[i], p_.vz[i]), wi(p_.wx[i], p_.wy[i], p_.wz[i]);
-      const double ri = p_.radius[i], mi = p_.mass[i];
-      Vec3 fi = Vec3::Zero(), ti = Vec3::Zero();
-      for (std::uint32_t k = list_.begin(i); k < list_.end(i); ++k) {
-        const std::uint32_t j = list_.partner[k];
-        double dz = xi.z() - p_.z[j];
-        if constexpr (Periodic) dz += list_.shift_z[k];
-        const Vec3 d(xi.x() - p_.x[j], xi.y() - p_.y[j], dz);
-        const double rj = p_.radius[j], rsum = ri + rj, dist2 = d.squaredNorm();
-        if (dist2 >= rsum * rsum) {
-          if (list_.touching[k]) {
-            list_.touching[k] = 0;
-            list_.spring_x[k] = list_.spring_y[k] = list_.spring_z[k] = 0.0;
-          }
-          continue;
-        }
-        const double dist = std::sqrt(dist2);
-        const Vec3 n = d / dist;  // from j towards i
-        const double overlap = rsum - dist;
-        const Vec3 wj(p_.wx[j], p_.wy[j], p_.wz[j]);
-        const Vec3 v_rel = vi - Vec3(p_.vx[j], p_.vy[j], p_.vz[j]) - (ri * wi + rj * wj).cross(n);
-        const double mj = p_.mass[j], m_eff = mi * mj / (mi + mj), r_eff = ri * rj / rsum;
-        if (!list_.touching[k]) {
-          list_.touching[k] = 1;
-          // Impact mass 2 m*: the ball mass m of paper Eq. 10 for equal balls.
-          sink_.on_impact(t, ContactKind::ball_ball, 2.0 * m_eff, v_rel.dot(n), v_rel.norm());
-        }
-        Vec3 spring(list_.spring_x[k], list_.spring_y[k], list_.spring_z[k]);
-        const ContactForce cf = contact_force<Law>(ball_ball_, n, overlap, v_rel, m_eff, r_eff, dt, spring);
-        list_.spring_x[k] = spring.x(); list_.spring_y[k] = spring.y(); list_.spring_z[k] = spring.z();
-        clamps += cf.clamped;
-        dissipated += cf.dissipated;
-        if (overlap > worst_overlap * std::min(ri, rj)) {  // rare: only when the record is beaten
-          worst_overlap = overlap / std::min(ri, rj);
-          tallies_[t].max_overlap_ball = p_.id[i];
-        }
-        const Vec3 c = n.cross(cf.tangential);
-        fi += cf.force;
-        ti -= ri * c;
-        a.fx[j] -= cf.force.x(); a.fy[j] -= cf.force.y(); a.fz[j] -= cf.force.z();
-        a.tx[j] -= rj * c.x(); a.ty[j] -= rj * c.y(); a.tz[j] -= rj * c.z();
+    ContactBatch& batch = batches_[t];
+    PairTally tally{0, max_overlap_[t], 0.0};
+    const double *__restrict x = p_.x.data(), *__restrict y = p_.y.data(), *__restrict z = p_.z.data();
+    const double* __restrict radius = p_.radius.data();
+    const std::uint32_t *__restrict owner = list_.owner.data(), *__restrict partner = list_.partner.data();
+    std::uint8_t* __restrict touching = list_.touching.data();
+    batch.size = 0;
+    // One flat loop over the thread's pairs: a loop per ball would mispredict its exit every ball
+    // (about three pairs each).
+    for (std::uint32_t k = list_.begin(lo); k < list_.begin(hi); ++k) {
+      const std::uint32_t i = owner[k], j = partner[k];
+      double dz = z[i] - z[j];
+      if constexpr (Periodic) dz += list_.shift_z[k];
+      const double dx = x[i] - x[j], dy = y[i] - y[j], rsum = radius[i] + radius[j];
+      const double dist2 = dx * dx + dy * dy + dz * dz;
+      const bool apart = dist2 >= rsum * rsum;  // false for a NaN: it counts as touching, to surface it
+      // Integer arithmetic, so that the only branch is on the rare end of a contact.
+      if (touching[k] & static_cast<std::uint8_t>(apart)) {
+        touching[k] = 0;
+        list_.spring_x[k] = list_.spring_y[k] = list_.spring_z[k] = 0.0;
       }
-      a.fx[i] += fi.x(); a.fy[i] += fi.y(); a.fz[i] += fi.z();
-      a.tx[i] += ti.x(); a.ty[i] += ti.y(); a.tz[i] += ti.z();
+      batch.offer(k, i, j, dx, dy, dz, dist2, !apart);
+      if (batch.full()) flush_pairs(t, tally);
     }
-    clamps_[t] += clamps;
-    max_overlap_[t] = worst_overlap;
-    tallies_[t].dissipated += dissipated;
+    flush_pairs(t, tally);
+    clamps_[t] += tally.clamps;
+    max_overlap_[t] = tally.worst_overlap;
+    tallies_[t].dissipated += tally.dissipated;
   }
 
-  void finish(int t, bool kick, bool drift) {
-    const Vec3 g = settings_.gravity;
-    double v2max = tallies_[t].max_speed2, moved2 = 0.0;
-    bool finite = true;
-    for (std::size_t i = list_.range_begin(t); i < list_.range_end(t); ++i) {
-      Vec3 f = p_.mass[i] * g, tq = Vec3::Zero();
-      for (int s = 0; s <= t; ++s) {  // only threads s <= t reach below range_end(t); fixed order
-        if (i >= list_.touch_end(s)) continue;
-        const Accumulator& a = acc_[s];
-        f += Vec3(a.fx[i], a.fy[i], a.fz[i]);
-        tq += Vec3(a.tx[i], a.ty[i], a.tz[i]);
+  struct PairTally {
+    long clamps;
+    double worst_overlap;  // relative to the smaller radius
+    double dissipated;     // [J]
+  };
+
+  // Passes 2 and 3: the law over the batch, then springs, onsets and forces out, in batch order.
+  void flush_pairs(int t, PairTally& tally) {
+    ContactBatch& b = batches_[t];
+    b.template compute_forces<Law>(p_, list_, ball_ball_, settings_.time_step);
+    Accumulator& a = acc_[t];
+    const LawLanes& f = b.law;
+    for (std::size_t h = 0; h < b.size; ++h) {
+      const std::uint32_t k = b.pair[h], i = b.ball_i[h], j = b.ball_j[h];
+      list_.spring_x[k] = f.sx[h]; list_.spring_y[k] = f.sy[h]; list_.spring_z[k] = f.sz[h];
+      if (!list_.touching[k]) {
+        list_.touching[k] = 1;
+        sink_.on_impact(t, ContactKind::ball_ball, b.impact_mass[h], b.normal_speed[h], std::sqrt(b.speed2[h]));
       }
-      if (!boundary_.template add_forces<Law>(i, p_, settings_.time_step, f, tq, t, sink_)) {
-        if (escaped_[t] == invalid) escaped_[t] = i;
+      const double ri = p_.radius[i], rj = p_.radius[j];
+      tally.clamps += f.clamped[h];
+      tally.dissipated += f.dissipated[h];
+      if (f.overlap[h] > tally.worst_overlap * std::min(ri, rj)) {  // rare: only when the record is beaten
+        tally.worst_overlap = f.overlap[h] / std::min(ri, rj);
+        tallies_[t].max_overlap_ball = p_.id[i];
       }
-      p_.fx[i] = f.x(); p_.fy[i] = f.y(); p_.fz[i] = f.z();
-      p_.tx[i] = tq.x(); p_.ty[i] = tq.y(); p_.tz[i] = tq.z();
-      if (kick) half_kick(i, f, tq);
-      if (drift) kick_drift(i, v2max, moved2, finite);
+      // n x F_t: the torque on a ball of radius r is -r n x F_t, for i and for j alike.
+      const double cx = f.ny[h] * f.tz[h] - f.nz[h] * f.ty[h], cy = f.nz[h] * f.tx[h] - f.nx[h] * f.tz[h],
+                   cz = f.nx[h] * f.ty[h] - f.ny[h] * f.tx[h];
+      a.fx[i] += f.fx[h]; a.fy[i] += f.fy[h]; a.fz[i] += f.fz[h];
+      a.fx[j] -= f.fx[h]; a.fy[j] -= f.fy[h]; a.fz[j] -= f.fz[h];
+      a.tx[i] -= ri * cx; a.ty[i] -= ri * cy; a.tz[i] -= ri * cz;
+      a.tx[j] -= rj * cx; a.ty[j] -= rj * cy; a.tz[j] -= rj * cz;
     }
-    if (drift) record_drift(t, v2max, moved2, finite);
+    b.size = 0;
+  }
+
+  // Stage 4: gravity, the pair accumulators in thread order, the boundary, then the kicks.
+  void finish(int t, bool kick, bool drift) {
+    const std::size_t lo = list_.range_begin(t), hi = list_.range_end(t);
+    const Vec3 g = settings_.gravity;
+    const double gx = g.x(), gy = g.y(), gz = g.z();
+    double *__restrict fx = p_.fx.data(), *__restrict fy = p_.fy.data(), *__restrict fz = p_.fz.data();
+    double *__restrict tx = p_.tx.data(), *__restrict ty = p_.ty.data(), *__restrict tz = p_.tz.data();
+    const double* __restrict mass = p_.mass.data();
+#pragma omp simd
+    for (std::size_t i = lo; i < hi; ++i) {
+      fx[i] = mass[i] * gx; fy[i] = mass[i] * gy; fz[i] = mass[i] * gz;
+      tx[i] = ty[i] = tz[i] = 0.0;
+    }
+    for (int s = 0; s <= t; ++s) {  // only threads s <= t reach below range_end(t); fixed order
+      const Accumulator& a = acc_[s];
+      const double *__restrict ax = a.fx.data(), *__restrict ay = a.fy.data(), *__restrict az = a.fz.data();
+      const double *__restrict bx = a.tx.data(), *__restrict by = a.ty.data(), *__restrict bz = a.tz.data();
+      const std::size_t end = std::min(hi, list_.touch_end(s));
+#pragma omp simd
+      for (std::size_t i = lo; i < end; ++i) {
+        fx[i] += ax[i]; fy[i] += ay[i]; fz[i] += az[i];
+        tx[i] += bx[i]; ty[i] += by[i]; tz[i] += bz[i];
+      }
+    }
+    boundary_.template add_forces<Law>(lo, hi, p_, settings_.time_step, t, sink_, escaped_[t]);
+    integrate(t, (kick ? 1 : 0) + (drift ? 1 : 0), drift);
   }
 
   [[noreturn]] void fail_first_nonfinite() {
@@ -353,6 +380,7 @@ class Engine {
   Sink& sink_;
   NeighborList list_;
   std::vector<Accumulator> acc_;
+  std::vector<ContactBatch> batches_;
   std::vector<long> clamps_;
   std::vector<double> max_overlap_;
   std::vector<Tally> tallies_;

@@ -131,12 +131,14 @@ void NeighborList::list_pairs(const Particles& p) {
   offsets_.assign(n + 1, 0);
   for (std::size_t i = 0; i < n; ++i) offsets_[i + 1] = offsets_[i] + count[i + 1];
   partner.resize(offsets_[n]);
+  owner.resize(offsets_[n]);
   shift_z.assign(wrap ? offsets_[n] : 0, 0.0);
 #pragma omp parallel for schedule(static) num_threads(threads_)
   for (std::size_t i = 0; i < n; ++i) {
     std::uint32_t k = offsets_[i];
     visit(i, [&](std::uint32_t j, double shift) {
       if (wrap) shift_z[k] = shift;
+      owner[k] = static_cast<std::uint32_t>(i);
       partner[k++] = j;
     });
   }

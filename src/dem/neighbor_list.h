@@ -36,12 +36,11 @@ class NeighborList {
   double skin() const { return skin_; }
   int threads() const { return threads_; }
 
-  // Squared displacement of particle i since the last build [m^2] (after the first build); NaN
-  // when its position is not finite. A rebuild is due when some particle has moved more than skin/2.
-  double displacement2(const Particles& p, std::size_t i) const {
-    const double dx = p.x[i] - ref_x_[i], dy = p.y[i] - ref_y_[i], dz = p.z[i] - ref_z_[i];
-    return dx * dx + dy * dy + dz * dz;
-  }
+  // The positions at the last build [m]: a rebuild is due when some particle has moved more
+  // than skin/2 from them.
+  const double* reference_x() const { return ref_x_.data(); }
+  const double* reference_y() const { return ref_y_.data(); }
+  const double* reference_z() const { return ref_z_.data(); }
 
   // Sorts `p` into cell order, calls `on_permute(order)` so that per-particle data outside
   // Particles follows (new index k holds old particle order[k]), and rebuilds the list.
@@ -62,7 +61,7 @@ class NeighborList {
 
   long builds() const { return builds_; }
 
-  std::vector<std::uint32_t> partner;            // j of each pair
+  std::vector<std::uint32_t> owner, partner;     // i and j of each pair (i < j)
   std::vector<double> spring_x, spring_y, spring_z;  // tangential displacement [m]
   std::vector<std::uint8_t> touching;            // 1 while the pair is in contact
   std::vector<double> shift_z;                   // periodic z only: image shift of each pair [m]

@@ -26,6 +26,26 @@ class PlaneWalls {
   void permute(const std::vector<std::uint32_t>& order) { history_.permute(order); }
   const char* escape_cause() const { return "ball passed through a wall"; }
 
+  // Adds the walls' forces and torques on balls [lo, hi) to their force arrays; `escaped` gets the
+  // first ball that has passed through a wall, unless it holds one already.
+  template <class Law, class Sink>
+  void add_forces(std::size_t lo, std::size_t hi, Particles& p, double dt, int thread, Sink& sink, std::size_t& escaped) {
+    for (std::size_t i = lo; i < hi; ++i) {
+      Vec3 force(p.fx[i], p.fy[i], p.fz[i]), torque(p.tx[i], p.ty[i], p.tz[i]);
+      if (!add_forces<Law>(i, p, dt, force, torque, thread, sink) && escaped == static_cast<std::size_t>(-1)) escaped = i;
+      p.fx[i] = force.x(); p.fy[i] = force.y(); p.fz[i] = force.z();
+      p.tx[i] = torque.x(); p.ty[i] = torque.y(); p.tz[i] = torque.z();
+    }
+  }
+
+  // Energy the wall contacts dissipated since the last call [J]; then cleared.
+  double take_dissipation() {
+    double d = 0;
+    for (auto& t : dissipated_) { d += t.value; t.value = 0.0; }
+    return d;
+  }
+
+ private:
   template <class Law, class Sink>
   bool add_forces(std::size_t i, const Particles& p, double dt, Vec3& force, Vec3& torque, int thread, Sink& sink) {
     const Vec3 c = p.position(i);
@@ -49,14 +69,6 @@ class PlaneWalls {
     return inside;
   }
 
-  // Energy the wall contacts dissipated since the last call [J]; then cleared.
-  double take_dissipation() {
-    double d = 0;
-    for (auto& t : dissipated_) { d += t.value; t.value = 0.0; }
-    return d;
-  }
-
- private:
   std::vector<PlaneWall> walls_;
   ContactParams params_;
   WallHistory history_;

@@ -68,11 +68,11 @@ template <class Law, class Sink>
     sink.on_impact(thread, kind, m, v_rel.dot(c.normal), v_rel.norm());
   }
   double* s = &h.spring[3 * slot];
-  Vec3 spring(s[0], s[1], s[2]);
+  Plain3 spring(s[0], s[1], s[2]);
   // paper Eq. 4: ball-wall K_n uses sqrt(r_i); the wall is infinitely massive, so m* = m.
-  const ContactForce cf = contact_force<Law>(p, c.normal, c.overlap, v_rel, m, r, dt, spring);
-  s[0] = spring.x(); s[1] = spring.y(); s[2] = spring.z();
-  return {cf.force, -r * c.normal.cross(cf.tangential), cf.dissipated};
+  const ContactForce cf = contact_force<Law>(p, Plain3(c.normal), c.overlap, Plain3(v_rel), m, r, dt, spring);
+  s[0] = spring.x; s[1] = spring.y; s[2] = spring.z;
+  return {cf.force.vec(), -r * c.normal.cross(cf.tangential.vec()), cf.dissipated};
 }
 
 }  // namespace millopt::dem

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "dem/particles.h"
+#include "dem/surface_batch.h"
 #include "dem/wall_contact.h"
 #include "mill/pot_geometry.h"
 #include "mill/pot_motion.h"
@@ -33,7 +34,7 @@ class PotWalls {
 
   PotWalls(const PotGeometry& pot, const PotMotion& motion, const dem::ContactParams& ball_wall, std::size_t balls,
            int threads)
-      : pot_(pot), motion_(motion), params_(ball_wall), power_(threads) {
+      : pot_(pot), motion_(motion), params_(ball_wall), power_(threads), near_(threads), batches_(threads) {
     history_.resize(balls, first_fin_slot + (HasFins ? pot.fins.count : 0));
     for (int k = 0; k < (HasFins ? pot.fins.count : 0); ++k) {
       fin_cos_.push_back(std::cos(pot.fin_angle(k)));
@@ -63,42 +64,69 @@ class PotWalls {
     return sum;
   }
 
-  // Adds the pot's force and torque on ball i; false when the ball has left the pot.
+  // Adds the pot's forces and torques on balls [lo, hi) to their force arrays; `escaped` gets the
+  // first ball that has left the pot, unless it holds one already.
   template <class Law, class Sink>
-  [[gnu::always_inline]] bool add_forces(std::size_t i, const dem::Particles& p, double dt, Vec3& force,
-                                         Vec3& torque, int thread, Sink& sink) {
-    const Vec3 c = pose_.orientation.transpose() * p.position(i);  // ball centre in the pot frame
-    const double r = p.radius[i], R = pot_.radius(), half_length = 0.5 * pot_.length;
-    const std::size_t base = i * static_cast<std::size_t>(history_.slots_per_ball);
-    // Most balls touch nothing: clear of the shell, the fins' reach and the end plates, with no
-    // contact to release. They cost this much (inlined in the step's loop) and no more.
-    const double clear = R - r - (HasFins ? pot_.fins.height : 0.0);
-    if (clear > 0.0 && c.x() * c.x() + c.y() * c.y() < clear * clear &&
-        (pot_.periodic || std::abs(c.z()) < half_length - r) && !history_.any_touching(base))
-      return true;
-    return add_contact_forces<Law>(i, c, p, dt, force, torque, thread, sink);
+  void add_forces(std::size_t lo, std::size_t hi, dem::Particles& p, double dt, int thread, Sink& sink,
+                  std::size_t& escaped) {
+    // Most balls touch nothing: clear of the shell, the fins' reach and the end plates. A
+    // vectorised pass finds the others; then only they, and balls with a contact to release, go
+    // through the contact code.
+    std::vector<std::uint8_t>& near = near_[thread];
+    near.resize(hi - lo);
+    const Mat3& Q = pose_.orientation;  // pot to world: the centre in the pot frame is Q^T x
+    const double q00 = Q(0, 0), q10 = Q(1, 0), q20 = Q(2, 0), q01 = Q(0, 1), q11 = Q(1, 1), q21 = Q(2, 1);
+    const double q02 = Q(0, 2), q12 = Q(1, 2), q22 = Q(2, 2);
+    const double R = pot_.radius(), reach = R - (HasFins ? pot_.fins.height : 0.0), half_length = 0.5 * pot_.length;
+    const bool periodic = pot_.periodic;
+    const double *__restrict x = p.x.data(), *__restrict y = p.y.data(), *__restrict z = p.z.data();
+    const double* __restrict radius = p.radius.data();
+    std::uint8_t* __restrict flag = near.data();
+#pragma omp simd
+    for (std::size_t i = lo; i < hi; ++i) {
+      const double cx = q00 * x[i] + q10 * y[i] + q20 * z[i], cy = q01 * x[i] + q11 * y[i] + q21 * z[i];
+      const double cz = q02 * x[i] + q12 * y[i] + q22 * z[i];
+      const double clear = reach - radius[i];
+      const bool inside = clear > 0.0 && cx * cx + cy * cy < clear * clear &&
+                          (periodic || std::abs(cz) < half_length - radius[i]);
+      flag[i - lo] = !inside;
+    }
+    const std::size_t slots = static_cast<std::size_t>(history_.slots_per_ball);
+    dem::SurfaceBatch& batch = batches_[thread];
+    for (std::size_t i = lo; i < hi; ++i) {
+      if (!flag[i - lo] && !history_.any_touching(i * slots)) continue;
+      if (!batch.has_room(slots)) flush<Law>(batch, p, dt, thread, sink);
+      if (!add_contacts(i, Q.transpose() * p.position(i), p, batch) && escaped == static_cast<std::size_t>(-1))
+        escaped = i;
+    }
+    flush<Law>(batch, p, dt, thread, sink);
   }
 
  private:
+  // The batch's forces onto the balls, and the power the pot delivers: F . v_wall, split into
+  // the tumbling part (Omega axis x r) and the swing part (theta' e_x x r).
   template <class Law, class Sink>
-  [[gnu::noinline]] bool add_contact_forces(std::size_t i, const Vec3& c, const dem::Particles& p, double dt,
-                                            Vec3& force, Vec3& torque, int thread, Sink& sink) {
+  void flush(dem::SurfaceBatch& batch, dem::Particles& p, double dt, int thread, Sink& sink) {
+    PowerTally& power = power_[thread];
+    const Vec3 spin = pose_.spin_rate * pose_.axis, swing = pose_.swing_rate * Vec3::UnitX();
+    batch.flush<Law>(params_, dt, p, history_, thread, sink, [&](const Vec3& f, const Vec3& point, double loss) {
+      power.tumbling += f.dot(spin.cross(point));
+      power.dissipated += loss;
+      if constexpr (HasRocking) power.swing += f.dot(swing.cross(point));
+    });
+  }
+
+  // Adds ball i's contacts with the pot (centre c in the pot frame) to the batch, and forgets the
+  // springs of surfaces it has left; false when the ball has left the pot.
+  bool add_contacts(std::size_t i, const Vec3& c, const dem::Particles& p, dem::SurfaceBatch& batch) {
     const Mat3& Q = pose_.orientation;
     const double r = p.radius[i], R = pot_.radius(), half_length = 0.5 * pot_.length;
     const std::size_t base = i * static_cast<std::size_t>(history_.slots_per_ball);
     bool inside = true;
     auto apply = [&](const SurfaceContact& pot_contact, std::size_t slot, ContactKind kind) {
-      SurfaceContact w{Q * pot_contact.normal, pot_contact.overlap, Q * pot_contact.point};
+      const SurfaceContact w{Q * pot_contact.normal, pot_contact.overlap, Q * pot_contact.point};
       if (pot_contact.overlap > r) inside = false;
-      const Vec3 wall_velocity = pose_.angular_velocity.cross(w.point);
-      const dem::WallForce f = dem::wall_contact_force<Law>(params_, w, p.velocity(i), p.angular_velocity(i), r,
-                                                            p.mass[i], wall_velocity, dt, history_, slot, kind,
-                                                            thread, sink);
-      force += f.force;
-      torque += f.torque;
-      power_[thread].tumbling += f.force.dot((pose_.spin_rate * pose_.axis).cross(w.point));
-      power_[thread].dissipated += f.dissipated;
-      if constexpr (HasRocking) power_[thread].swing += f.force.dot((pose_.swing_rate * Vec3::UnitX()).cross(w.point));
+      batch.add(i, w, p, pose_.angular_velocity.cross(w.point), history_, slot, kind);
     };
 
     SurfaceContact sc;
@@ -142,6 +170,8 @@ class PotWalls {
   dem::WallHistory history_;
   std::vector<double> fin_cos_, fin_sin_;
   std::vector<PowerTally> power_;
+  std::vector<std::vector<std::uint8_t>> near_;  // per thread: the balls that may touch the pot
+  std::vector<dem::SurfaceBatch> batches_;        // per thread
   PotPose pose_{Mat3::Identity(), Vec3::Zero(), Vec3::UnitZ(), 0.0, 0.0};
 };
 
