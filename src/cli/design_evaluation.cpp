@@ -13,6 +13,7 @@
 #include <optional>
 #include <sstream>
 
+#include "build_info.h"
 #include "cli/exit_codes.h"
 #include "dem/numerical_failure.h"
 #include "io/atomic_file.h"
@@ -192,6 +193,8 @@ nlohmann::json evaluate_design(const optimizer::Study& study, const optimizer::D
     rec.update({{"status", "failed"}, {"reason", e.what()}, {"feasible", false}});
   }
   rec["wall_time"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  // A resumed run's points may come from several builds: each record names its own.
+  rec["build"] = build_info::git_describe;
   return rec;
 }
 

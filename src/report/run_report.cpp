@@ -59,6 +59,13 @@ void add_provenance(ReportDocument& doc, const Records& records, const json& pro
   doc.heading("Software and settings");
   std::vector<std::vector<std::string>> rows;
   for (const auto& [k, v] : provenance.items()) rows.push_back({k, v.is_string() ? v.get<std::string>() : v.dump()});
+  // The settings above are the last run's; a resumed run's earlier points may come from other builds.
+  std::map<std::string, std::string> by_build;
+  for (const auto& r : records) {
+    std::string& list = by_build[r.value("build", std::string("not recorded (journaled before builds were)"))];
+    list += (list.empty() ? "" : ", ") + std::to_string(r["index"].get<int>());
+  }
+  for (const auto& [build, indices] : by_build) rows.push_back({"evaluations by build " + build, indices});
   doc.table({"item", "value"}, rows);
   if (!input.is_null()) {
     doc.heading("Study as given");
