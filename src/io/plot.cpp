@@ -21,7 +21,12 @@ bool plot_png(const PlotSpec& spec, const std::string& png) {
   const std::string tmp = png + ".tmp.png";
   g << "set terminal pngcairo size 900,600 noenhanced font ',11'\nset output " << quoted(tmp) << "\n"
     << "set title " << quoted(spec.title) << "\nset xlabel " << quoted(spec.x_label) << "\nset ylabel "
-    << quoted(spec.y_label) << "\nset grid\nset key below\n";
+    << quoted(spec.y_label) << "\nset grid\nset key below\n"
+    // Series colours: Okabe and Ito's colour-blind-safe set without its yellow, which gnuplot's
+    // default sequence includes and which is unreadable on white.
+    << "set linetype 1 lc rgb '#0072b2'\nset linetype 2 lc rgb '#d55e00'\nset linetype 3 lc rgb '#009e73'\n"
+    << "set linetype 4 lc rgb '#cc79a7'\nset linetype 5 lc rgb '#e69f00'\nset linetype 6 lc rgb '#56b4e9'\n"
+    << "set linetype 7 lc rgb '#000000'\nset linetype cycle 7\n";
   if (spec.log_x) g << "set logscale x\n";
   if (spec.log_y) g << "set logscale y\n";
   if (spec.equal_axes) g << "set size ratio -1\n";
