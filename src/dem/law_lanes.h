@@ -26,8 +26,6 @@ struct LawLanes {
   alignas(64) Lanes<double> fx, fy, fz, tx, ty, tz, dissipated;
   alignas(64) Lanes<std::uint8_t> clamped;
 
-  bool full() const { return size == capacity; }
-
   // Lane h's inputs, for callers that fill the lanes one contact at a time.
   void set_input(std::size_t h, const Plain3& n, double depth, const Plain3& v_rel, double m, double r,
                  const Plain3& spring) {

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "dem/particles.h"
+#include "dem/surface_batch.h"
 #include "dem/wall_contact.h"
 
 namespace millopt::dem {
@@ -30,12 +31,24 @@ class PlaneWalls {
   // first ball that has passed through a wall, unless it holds one already.
   template <class Law, class Sink>
   void add_forces(std::size_t lo, std::size_t hi, Particles& p, double dt, int thread, Sink& sink, std::size_t& escaped) {
+    SurfaceBatch batch;  // on this thread's stack
+    const std::size_t slots = walls_.size();
     for (std::size_t i = lo; i < hi; ++i) {
-      Vec3 force(p.fx[i], p.fy[i], p.fz[i]), torque(p.tx[i], p.ty[i], p.tz[i]);
-      if (!add_forces<Law>(i, p, dt, force, torque, thread, sink) && escaped == static_cast<std::size_t>(-1)) escaped = i;
-      p.fx[i] = force.x(); p.fy[i] = force.y(); p.fz[i] = force.z();
-      p.tx[i] = torque.x(); p.ty[i] = torque.y(); p.tz[i] = torque.z();
+      if (!batch.has_room(slots)) flush<Law>(batch, p, dt, thread, sink);
+      const Vec3 c = p.position(i);
+      const double r = p.radius[i];
+      for (std::size_t w = 0; w < slots; ++w) {
+        const std::size_t slot = i * slots + w;
+        SurfaceContact sc;
+        if (!plane_contact(c, r, walls_[w].normal, walls_[w].offset, sc)) {
+          history_.release(slot);
+          continue;
+        }
+        if (sc.overlap > 2.0 * r && escaped == static_cast<std::size_t>(-1)) escaped = i;
+        batch.add(i, sc, p, walls_[w].velocity, history_, slot, ContactKind::ball_wall);
+      }
     }
+    flush<Law>(batch, p, dt, thread, sink);
   }
 
   // Energy the wall contacts dissipated since the last call [J]; then cleared.
@@ -47,26 +60,9 @@ class PlaneWalls {
 
  private:
   template <class Law, class Sink>
-  bool add_forces(std::size_t i, const Particles& p, double dt, Vec3& force, Vec3& torque, int thread, Sink& sink) {
-    const Vec3 c = p.position(i);
-    const double r = p.radius[i];
-    bool inside = true;
-    for (std::size_t w = 0; w < walls_.size(); ++w) {
-      const std::size_t slot = i * walls_.size() + w;
-      SurfaceContact sc;
-      if (!plane_contact(c, r, walls_[w].normal, walls_[w].offset, sc)) {
-        history_.release(slot);
-        continue;
-      }
-      if (sc.overlap > 2.0 * r) inside = false;
-      const WallForce wf = wall_contact_force<Law>(params_, sc, p.velocity(i), p.angular_velocity(i), r, p.mass[i],
-                                                   walls_[w].velocity, dt, history_, slot, ContactKind::ball_wall,
-                                                   thread, sink);
-      force += wf.force;
-      torque += wf.torque;
-      dissipated_[thread].value += wf.dissipated;
-    }
-    return inside;
+  void flush(SurfaceBatch& batch, Particles& p, double dt, int thread, Sink& sink) {
+    batch.flush<Law>(params_, dt, p, history_, thread, sink,
+                     [&](const Vec3&, const Vec3&, double loss) { dissipated_[thread].value += loss; });
   }
 
   std::vector<PlaneWall> walls_;

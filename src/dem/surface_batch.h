@@ -1,8 +1,8 @@
 #pragma once
 // Ball-surface contacts batched for the law's lanes (law_lanes.h), as the pair stage batches the
 // ball-ball ones: a boundary adds each contact's geometry, then flush() runs the law over the
-// batch and scatters, in the order the contacts were added. Both follow paper Eq. 1-2 and 4
-// exactly as wall_contact_force does for a single contact.
+// batch and scatters, in the order the contacts were added. A batch is small enough for a
+// thread's stack.
 #include <cmath>
 #include <cstdint>
 
@@ -24,7 +24,6 @@ struct SurfaceBatch {
   alignas(64) Lanes<double> px, py, pz;           // the contact point [m]
   alignas(64) Lanes<double> normal_speed, speed2;  // for a collision's onset [m/s], [m^2/s^2]
 
-  std::size_t size() const { return law.size; }
   bool has_room(std::size_t contacts) const { return law.size + contacts <= capacity; }
 
   // Ball i against the surface contact `c`, whose material point moves with `surface_velocity`;

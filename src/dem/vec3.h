@@ -16,11 +16,9 @@ struct Plain3 {
   double x, y, z;
   constexpr Plain3(double a, double b, double c) : x(a), y(b), z(c) {}
   explicit Plain3(const Vec3& v) : x(v.x()), y(v.y()), z(v.z()) {}
-  Vec3 vec() const { return {x, y, z}; }
 };
 [[gnu::always_inline]] inline Plain3 operator+(Plain3 a, Plain3 b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
 [[gnu::always_inline]] inline Plain3 operator-(Plain3 a, Plain3 b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
-[[gnu::always_inline]] inline Plain3 operator-(Plain3 a) { return {-a.x, -a.y, -a.z}; }
 [[gnu::always_inline]] inline Plain3 operator*(double s, Plain3 a) { return {s * a.x, s * a.y, s * a.z}; }
 [[gnu::always_inline]] inline double dot(Plain3 a, Plain3 b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
 [[gnu::always_inline]] inline Plain3 cross(Plain3 a, Plain3 b) {

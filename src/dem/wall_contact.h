@@ -1,13 +1,9 @@
 #pragma once
-// Force between a ball and a moving rigid surface, with the surface's own tangential history.
-// Every boundary (plane walls here, the mill pot in src/mill) goes through this one function,
-// so ball-wall contacts obey exactly the law that ball-ball contacts do (paper Eq. 1-2, 4).
+// The tangential history of ball-surface contacts. Every boundary (plane walls here, the mill pot
+// in src/mill) keeps one and passes its contacts through surface_batch.h, so ball-wall contacts
+// obey exactly the law that ball-ball contacts do (paper Eq. 1-2, 4).
 #include <cstdint>
 #include <vector>
-
-#include "dem/contact_law.h"
-#include "dem/impact_sink.h"
-#include "dem/wall_geometry.h"
 
 namespace millopt::dem {
 
@@ -49,30 +45,5 @@ struct WallHistory {
     }
   }
 };
-
-struct WallForce {
-  Vec3 force;   // on the ball [N]
-  Vec3 torque;  // on the ball about its centre [N m]
-  double dissipated;  // energy the contact removed in this step [J]
-};
-
-// Ball (centre velocity v, angular velocity w, radius r, mass m) against the surface contact `c`,
-// whose material point at c.point moves with `surface_velocity`. Reports the onset to `sink`.
-template <class Law, class Sink>
-[[gnu::always_inline]] inline WallForce wall_contact_force(const ContactParams& p, const SurfaceContact& c, const Vec3& v, const Vec3& w,
-                                    double r, double m, const Vec3& surface_velocity, double dt, WallHistory& h,
-                                    std::size_t slot, ContactKind kind, int thread, Sink& sink) {
-  const Vec3 v_rel = v - r * w.cross(c.normal) - surface_velocity;
-  if (!h.touching[slot]) {
-    h.touching[slot] = 1;
-    sink.on_impact(thread, kind, m, v_rel.dot(c.normal), v_rel.norm());
-  }
-  double* s = &h.spring[3 * slot];
-  Plain3 spring(s[0], s[1], s[2]);
-  // paper Eq. 4: ball-wall K_n uses sqrt(r_i); the wall is infinitely massive, so m* = m.
-  const ContactForce cf = contact_force<Law>(p, Plain3(c.normal), c.overlap, Plain3(v_rel), m, r, dt, spring);
-  s[0] = spring.x; s[1] = spring.y; s[2] = spring.z;
-  return {cf.force.vec(), -r * c.normal.cross(cf.tangential.vec()), cf.dissipated};
-}
 
 }  // namespace millopt::dem

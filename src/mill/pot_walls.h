@@ -34,7 +34,7 @@ class PotWalls {
 
   PotWalls(const PotGeometry& pot, const PotMotion& motion, const dem::ContactParams& ball_wall, std::size_t balls,
            int threads)
-      : pot_(pot), motion_(motion), params_(ball_wall), power_(threads), near_(threads), batches_(threads) {
+      : pot_(pot), motion_(motion), params_(ball_wall), power_(threads), near_(threads) {
     history_.resize(balls, first_fin_slot + (HasFins ? pot.fins.count : 0));
     for (int k = 0; k < (HasFins ? pot.fins.count : 0); ++k) {
       fin_cos_.push_back(std::cos(pot.fin_angle(k)));
@@ -92,7 +92,7 @@ class PotWalls {
       flag[i - lo] = !inside;
     }
     const std::size_t slots = static_cast<std::size_t>(history_.slots_per_ball);
-    dem::SurfaceBatch& batch = batches_[thread];
+    dem::SurfaceBatch batch;  // on this thread's stack
     for (std::size_t i = lo; i < hi; ++i) {
       if (!flag[i - lo] && !history_.any_touching(i * slots)) continue;
       if (!batch.has_room(slots)) flush<Law>(batch, p, dt, thread, sink);
@@ -171,7 +171,6 @@ class PotWalls {
   std::vector<double> fin_cos_, fin_sin_;
   std::vector<PowerTally> power_;
   std::vector<std::vector<std::uint8_t>> near_;  // per thread: the balls that may touch the pot
-  std::vector<dem::SurfaceBatch> batches_;        // per thread
   PotPose pose_{Mat3::Identity(), Vec3::Zero(), Vec3::UnitZ(), 0.0, 0.0};
 };
 
