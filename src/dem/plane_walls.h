@@ -41,7 +41,7 @@ class PlaneWalls {
         const std::size_t slot = i * slots + w;
         SurfaceContact sc;
         if (!plane_contact(c, r, walls_[w].normal, walls_[w].offset, sc)) {
-          history_.release(slot);
+          history_.release(i, slot);
           continue;
         }
         if (sc.overlap > 2.0 * r && escaped == static_cast<std::size_t>(-1)) escaped = i;

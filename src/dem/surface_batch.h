@@ -55,7 +55,7 @@ struct SurfaceBatch {
       const std::size_t i = ball[lane], s = slot[lane];
       h.spring[3 * s] = law.sx[lane]; h.spring[3 * s + 1] = law.sy[lane]; h.spring[3 * s + 2] = law.sz[lane];
       if (!h.touching[s]) {
-        h.touching[s] = 1;
+        h.touch(i, s);
         sink.on_impact(thread, kind[lane], law.m_eff[lane], normal_speed[lane], std::sqrt(speed2[lane]));
       }
       const Vec3 n(law.nx[lane], law.ny[lane], law.nz[lane]), f(law.fx[lane], law.fy[lane], law.fz[lane]);

@@ -3,6 +3,7 @@
 // in src/mill) keeps one and passes its contacts through surface_batch.h, so ball-wall contacts
 // obey exactly the law that ball-ball contacts do (paper Eq. 1-2, 4).
 #include <cstdint>
+#include <stdexcept>
 #include <vector>
 
 namespace millopt::dem {
@@ -12,35 +13,41 @@ struct WallHistory {
   int slots_per_ball = 0;
   std::vector<double> spring;          // 3 per slot [m]
   std::vector<std::uint8_t> touching;  // 1 per slot
+  std::vector<std::uint8_t> contacts;  // per ball: how many of its slots are touching
 
   void resize(std::size_t balls, int slots) {
+    if (slots > 255) throw std::invalid_argument("at most 255 surfaces per ball");  // `contacts` is a byte
     slots_per_ball = slots;
     spring.assign(balls * slots * 3, 0.0);
     touching.assign(balls * slots, 0);
+    contacts.assign(balls, 0);
   }
   // Follows a particle reordering (new ball k is old ball order[k]).
   void permute(const std::vector<std::uint32_t>& order) {
     std::vector<double> s(spring.size());
-    std::vector<std::uint8_t> c(touching.size());
+    std::vector<std::uint8_t> c(touching.size()), n(contacts.size());
     const std::size_t w = static_cast<std::size_t>(slots_per_ball);
-    for (std::size_t k = 0; k < order.size(); ++k)
+    for (std::size_t k = 0; k < order.size(); ++k) {
+      n[k] = contacts[order[k]];
       for (std::size_t q = 0; q < w; ++q) {
         c[k * w + q] = touching[order[k] * w + q];
         for (int d = 0; d < 3; ++d) s[(k * w + q) * 3 + d] = spring[(order[k] * w + q) * 3 + d];
       }
+    }
     spring.swap(s);
     touching.swap(c);
+    contacts.swap(n);
   }
-  // True when any surface of the ball whose slots start at `base` is in contact.
-  bool any_touching(std::size_t base) const {
-    std::uint8_t any = 0;
-    for (int q = 0; q < slots_per_ball; ++q) any |= touching[base + q];
-    return any != 0;
+  // Ball `ball` has come into contact with the surface of `slot` (one of its own).
+  void touch(std::size_t ball, std::size_t slot) {
+    touching[slot] = 1;
+    ++contacts[ball];
   }
-  // Called when the surface is not in contact: forget the spring.
-  void release(std::size_t slot) {
+  // Called when the surface of `slot` is not in contact with ball `ball`: forget the spring.
+  void release(std::size_t ball, std::size_t slot) {
     if (touching[slot]) {
       touching[slot] = 0;
+      --contacts[ball];
       spring[3 * slot] = spring[3 * slot + 1] = spring[3 * slot + 2] = 0.0;
     }
   }

@@ -70,34 +70,44 @@ class PotWalls {
   void add_forces(std::size_t lo, std::size_t hi, dem::Particles& p, double dt, int thread, Sink& sink,
                   std::size_t& escaped) {
     // Most balls touch nothing: clear of the shell, the fins' reach and the end plates. A
-    // vectorised pass finds the others; then only they, and balls with a contact to release, go
-    // through the contact code.
-    std::vector<std::uint8_t>& near = near_[thread];
+    // vectorised pass finds the others, and the balls with a contact to release; only they go
+    // through the contact code, with the centres in the pot frame that the pass computed.
+    NearBalls& near = near_[thread];
     near.resize(hi - lo);
     const Mat3& Q = pose_.orientation;  // pot to world: the centre in the pot frame is Q^T x
     const double q00 = Q(0, 0), q10 = Q(1, 0), q20 = Q(2, 0), q01 = Q(0, 1), q11 = Q(1, 1), q21 = Q(2, 1);
     const double q02 = Q(0, 2), q12 = Q(1, 2), q22 = Q(2, 2);
-    const double R = pot_.radius(), reach = R - (HasFins ? pot_.fins.height : 0.0), half_length = 0.5 * pot_.length;
-    const bool periodic = pot_.periodic;
-    const double *__restrict x = p.x.data(), *__restrict y = p.y.data(), *__restrict z = p.z.data();
-    const double* __restrict radius = p.radius.data();
-    std::uint8_t* __restrict flag = near.data();
+    const double R = pot_.radius(), reach = R - (HasFins ? pot_.fins.height : 0.0);
+    // A periodic slice has no end plates: no centre is near them.
+    const double half_length = pot_.periodic ? INFINITY : 0.5 * pot_.length;
+    const double *__restrict x = p.x.data() + lo, *__restrict y = p.y.data() + lo, *__restrict z = p.z.data() + lo;
+    const double* __restrict radius = p.radius.data() + lo;
+    const std::uint8_t* __restrict contacts = history_.contacts.data() + lo;
+    double *__restrict cx = near.x.data(), *__restrict cy = near.y.data(), *__restrict cz = near.z.data();
+    std::uint8_t* __restrict flag = near.flag.data();
+    const std::size_t n = hi - lo;
 #pragma omp simd
-    for (std::size_t i = lo; i < hi; ++i) {
-      const double cx = q00 * x[i] + q10 * y[i] + q20 * z[i], cy = q01 * x[i] + q11 * y[i] + q21 * z[i];
-      const double cz = q02 * x[i] + q12 * y[i] + q22 * z[i];
-      const double clear = reach - radius[i];
-      const bool inside = clear > 0.0 && cx * cx + cy * cy < clear * clear &&
-                          (periodic || std::abs(cz) < half_length - radius[i]);
-      flag[i - lo] = !inside;
+    for (std::size_t k = 0; k < n; ++k) {
+      const double u = q00 * x[k] + q10 * y[k] + q20 * z[k], v = q01 * x[k] + q11 * y[k] + q21 * z[k];
+      const double w = q02 * x[k] + q12 * y[k] + q22 * z[k];
+      cx[k] = u; cy[k] = v; cz[k] = w;
+      const double clear = reach - radius[k];
+      // Bitwise, not short-circuit: no branch in the loop.
+      const bool outside = (clear <= 0.0) | (u * u + v * v >= clear * clear) | (std::abs(w) >= half_length - radius[k]);
+      flag[k] = static_cast<std::uint8_t>(outside | (contacts[k] != 0));
+    }
+    std::uint32_t* __restrict index = near.index.data();
+    std::size_t candidates = 0;
+    for (std::size_t k = 0; k < n; ++k) {  // compaction without a branch
+      index[candidates] = static_cast<std::uint32_t>(k);
+      candidates += flag[k];
     }
     const std::size_t slots = static_cast<std::size_t>(history_.slots_per_ball);
     dem::SurfaceBatch batch;  // on this thread's stack
-    for (std::size_t i = lo; i < hi; ++i) {
-      if (!flag[i - lo] && !history_.any_touching(i * slots)) continue;
+    for (std::size_t m = 0; m < candidates; ++m) {
+      const std::size_t k = index[m], i = lo + k;
       if (!batch.has_room(slots)) flush<Law>(batch, p, dt, thread, sink);
-      if (!add_contacts(i, Q.transpose() * p.position(i), p, batch) && escaped == static_cast<std::size_t>(-1))
-        escaped = i;
+      if (!add_contacts(i, Vec3(cx[k], cy[k], cz[k]), p, batch) && escaped == static_cast<std::size_t>(-1)) escaped = i;
     }
     flush<Law>(batch, p, dt, thread, sink);
   }
@@ -122,6 +132,10 @@ class PotWalls {
     const Mat3& Q = pose_.orientation;
     const double r = p.radius[i], R = pot_.radius(), half_length = 0.5 * pot_.length;
     const std::size_t base = i * static_cast<std::size_t>(history_.slots_per_ball);
+    const bool had_contacts = history_.contacts[i] != 0;  // else there is nothing to release
+    auto release = [&](std::size_t slot) {
+      if (had_contacts) history_.release(i, slot);
+    };
     bool inside = true;
     auto apply = [&](const SurfaceContact& pot_contact, std::size_t slot, ContactKind kind) {
       const SurfaceContact w{Q * pot_contact.normal, pot_contact.overlap, Q * pot_contact.point};
@@ -132,12 +146,12 @@ class PotWalls {
     SurfaceContact sc;
     // Shell.
     if (dem::cylinder_inside_contact(c, r, R, sc)) apply(sc, base, ContactKind::ball_wall);
-    else history_.release(base);
+    else release(base);
     // End plates (none in a periodic slice).
     if (!pot_.periodic && dem::plane_contact(c, r, Vec3::UnitZ(), -half_length, sc)) apply(sc, base + 1, ContactKind::ball_wall);
-    else history_.release(base + 1);
+    else release(base + 1);
     if (!pot_.periodic && dem::plane_contact(c, r, -Vec3::UnitZ(), -half_length, sc)) apply(sc, base + 2, ContactKind::ball_wall);
-    else history_.release(base + 2);
+    else release(base + 2);
     // Fins: boxes in each fin's own frame (u radial, s tangential, z axial), reaching into the
     // shell so that only their inner face, sides, edges and corners can be touched.
     if constexpr (HasFins) {
@@ -150,14 +164,16 @@ class PotWalls {
       for (int k = 0; k < static_cast<int>(fin_cos_.size()); ++k) {
         const std::size_t slot = base + first_fin_slot + k;
         const double cs = fin_cos_[k], sn = fin_sin_[k];
-        const Vec3 local(cs * c.x() + sn * c.y(), -sn * c.x() + cs * c.y(), c.z());
-        if (near_fins && dem::box_contact(local, r, lo, hi, sc)) {
+        const double u = cs * c.x() + sn * c.y(), s = -sn * c.x() + cs * c.y();
+        // Beyond r of the fin's inner face or of its sides box_contact finds nothing either.
+        const bool beside = u > lo.x() - r && std::abs(s) < hw + r;
+        if (near_fins && beside && dem::box_contact(Vec3(u, s, c.z()), r, lo, hi, sc)) {
           // Back to the pot frame: rotate by the fin angle.
           const Vec3 n(cs * sc.normal.x() - sn * sc.normal.y(), sn * sc.normal.x() + cs * sc.normal.y(), sc.normal.z());
           const Vec3 q(cs * sc.point.x() - sn * sc.point.y(), sn * sc.point.x() + cs * sc.point.y(), sc.point.z());
           apply(SurfaceContact{n, sc.overlap, q}, slot, ContactKind::ball_fin);
         } else {
-          history_.release(slot);
+          release(slot);
         }
       }
     }
@@ -170,7 +186,19 @@ class PotWalls {
   dem::WallHistory history_;
   std::vector<double> fin_cos_, fin_sin_;
   std::vector<PowerTally> power_;
-  std::vector<std::vector<std::uint8_t>> near_;  // per thread: the balls that may touch the pot
+  // Per thread: the balls of its range that may touch the pot, with their centres in the pot frame.
+  struct NearBalls {
+    std::vector<double> x, y, z;
+    std::vector<std::uint8_t> flag;
+    std::vector<std::uint32_t> index;  // of the flagged balls, relative to the range's start
+    void resize(std::size_t n) {
+      if (flag.size() >= n) return;
+      for (auto* v : {&x, &y, &z}) v->resize(n);
+      flag.resize(n);
+      index.resize(n);
+    }
+  };
+  std::vector<NearBalls> near_;
   PotPose pose_{Mat3::Identity(), Vec3::Zero(), Vec3::UnitZ(), 0.0, 0.0};
 };
 
