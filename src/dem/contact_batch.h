@@ -1,9 +1,10 @@
 #pragma once
 // The pair stage runs in three passes over a small batch of touching pairs, so that the contact
 // law runs vectorised across contacts (law_lanes.h):
-//   1. filter  (scalar, without branches): the list's pairs that overlap, with their separation;
-//   2. forces  (SIMD, this file): each pair's normal, overlap, relative velocity, m* and R* into
-//              the law's lanes, then the law;
+//   1. filter  (scalar, without branches): the list's pairs that overlap; only their list index
+//              is kept (one store a pair: the filter sees every pair, most of them apart);
+//   2. forces  (SIMD, this file): each pair's separation again, its normal, overlap, relative
+//              velocity, m* and R* into the law's lanes, then the law;
 //   3. scatter (scalar): springs back to the list, onsets to the sink, forces to the accumulators.
 // The engine flushes the batch (passes 2 and 3) whenever it is full, so it stays in cache.
 #include <cmath>
@@ -19,35 +20,37 @@ struct ContactBatch {
   static constexpr std::size_t capacity = batch_capacity;
 
   std::size_t size = 0;
-  // From the filter: the pair's list index, its balls, and i's centre minus j's (minimum image).
-  alignas(64) Lanes<std::uint32_t> pair, ball_i, ball_j;
-  alignas(64) Lanes<double> dx, dy, dz, dist2;
-  // From the force pass: the impact mass 2 m* and the relative speed's normal component and
-  // square at the contact point (for a collision's onset), and the law's lanes (on ball i).
+  // From the filter: the pair's list index.
+  alignas(64) Lanes<std::uint32_t> pair;
+  // From the force pass: the pair's balls, the impact mass 2 m* and the relative speed's normal
+  // component and square at the contact point (for a collision's onset), and the law's lanes
+  // (on ball i).
+  alignas(64) Lanes<std::uint32_t> ball_i, ball_j;
   alignas(64) Lanes<double> impact_mass, normal_speed, speed2;
   LawLanes law;
 
   // Pass 1 for one list pair: always written, kept when `touching` (no branch to mispredict).
-  [[gnu::always_inline]] void offer(std::uint32_t k, std::uint32_t i, std::uint32_t j, double x, double y, double z,
-                                    double d2, bool touching) {
-    pair[size] = k; ball_i[size] = i; ball_j[size] = j;
-    dx[size] = x; dy[size] = y; dz[size] = z; dist2[size] = d2;
+  [[gnu::always_inline]] void offer(std::uint32_t k, bool touching) {
+    pair[size] = k;
     size += touching;
   }
   bool full() const { return size == capacity; }
 
-  // Pass 2: the pairs' kinematics into the law's lanes (ball-ball: m* and R* of the pair), then the law.
-  template <class Law>
+  // Pass 2: the pairs' kinematics into the law's lanes (ball-ball: m* and R* of the pair), then the
+  // law. Periodic: the pair's image shift along z is added, as in the filter.
+  template <class Law, bool Periodic>
   void compute_forces(const Particles& p, const NeighborList& list, const ContactParams& params, double dt) {
+    const double *__restrict x = p.x.data(), *__restrict y = p.y.data(), *__restrict z = p.z.data();
+    const std::uint32_t *__restrict owner = list.owner.data(), *__restrict partner = list.partner.data();
+    const double* __restrict shift_z = list.shift_z.data();
     const double *__restrict vx = p.vx.data(), *__restrict vy = p.vy.data(), *__restrict vz = p.vz.data();
     const double *__restrict wx = p.wx.data(), *__restrict wy = p.wy.data(), *__restrict wz = p.wz.data();
     const double *__restrict radius = p.radius.data(), *__restrict mass = p.mass.data();
     const double *__restrict spx = list.spring_x.data(), *__restrict spy = list.spring_y.data(),
                  *__restrict spz = list.spring_z.data();
     // Plain pointers: gcc does not vectorise through the arrays of `this`.
-    const std::uint32_t *__restrict in_i = ball_i.data(), *__restrict in_j = ball_j.data(), *__restrict in_k = pair.data();
-    const double *__restrict in_dx = dx.data(), *__restrict in_dy = dy.data(), *__restrict in_dz = dz.data(),
-                 *__restrict in_d2 = dist2.data();
+    const std::uint32_t* __restrict in_k = pair.data();
+    std::uint32_t *__restrict out_i = ball_i.data(), *__restrict out_j = ball_j.data();
     double *__restrict out_mass = impact_mass.data(), *__restrict out_vn = normal_speed.data(),
            *__restrict out_v2 = speed2.data();
     double *__restrict nx = law.nx.data(), *__restrict ny = law.ny.data(), *__restrict nz = law.nz.data();
@@ -57,9 +60,13 @@ struct ContactBatch {
     const std::size_t n_pairs = size;
 #pragma GCC ivdep
     for (std::size_t h = 0; h < n_pairs; ++h) {
-      const std::uint32_t i = in_i[h], j = in_j[h], k = in_k[h];
-      const double dist = std::sqrt(in_d2[h]), inv_dist = 1.0 / dist;
-      const Plain3 n(in_dx[h] * inv_dist, in_dy[h] * inv_dist, in_dz[h] * inv_dist);  // from j towards i
+      const std::uint32_t k = in_k[h], i = owner[k], j = partner[k];
+      out_i[h] = i; out_j[h] = j;
+      double dz = z[i] - z[j];
+      if constexpr (Periodic) dz += shift_z[k];
+      const double dx = x[i] - x[j], dy = y[i] - y[j];
+      const double dist = std::sqrt(dx * dx + dy * dy + dz * dz), inv_dist = 1.0 / dist;
+      const Plain3 n(dx * inv_dist, dy * inv_dist, dz * inv_dist);  // from j towards i
       const double ri = radius[i], rj = radius[j], rsum = ri + rj;
       const Plain3 w_sum(ri * wx[i] + rj * wx[j], ri * wy[i] + rj * wy[j], ri * wz[i] + rj * wz[j]);
       const Plain3 v_rel = Plain3(vx[i] - vx[j], vy[i] - vy[j], vz[i] - vz[j]) - cross(w_sum, n);

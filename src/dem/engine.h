@@ -282,10 +282,10 @@ class Engine {
         touching[k] = 0;
         list_.spring_x[k] = list_.spring_y[k] = list_.spring_z[k] = 0.0;
       }
-      batch.offer(k, i, j, dx, dy, dz, dist2, !apart);
-      if (batch.full()) flush_pairs(t, tally);
+      batch.offer(k, !apart);
+      if (batch.full()) flush_pairs<Periodic>(t, tally);
     }
-    flush_pairs(t, tally);
+    flush_pairs<Periodic>(t, tally);
     clamps_[t] += tally.clamps;
     max_overlap_[t] = tally.worst_overlap;
     tallies_[t].dissipated += tally.dissipated;
@@ -298,9 +298,10 @@ class Engine {
   };
 
   // Passes 2 and 3: the law over the batch, then springs, onsets and forces out, in batch order.
+  template <bool Periodic>
   void flush_pairs(int t, PairTally& tally) {
     ContactBatch& b = batches_[t];
-    b.template compute_forces<Law>(p_, list_, ball_ball_, settings_.time_step);
+    b.template compute_forces<Law, Periodic>(p_, list_, ball_ball_, settings_.time_step);
     Accumulator& a = acc_[t];
     const LawLanes& f = b.law;
     for (std::size_t h = 0; h < b.size; ++h) {
