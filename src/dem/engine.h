@@ -5,8 +5,9 @@
 //   1. kick-drift   v += dt/2 a, omega += dt/2 alpha, x += dt v   (velocity Verlet, first half;
 //                   after the first step of a run() call, fused into stage 4 of the step before)
 //   2. neighbours   rebuild the Verlet list when a ball moved more than skin/2
-//   3. pair forces  ball-ball contacts over the half list, into per-thread accumulators
-//   4. finish       sum accumulators in thread order, add gravity and boundary forces, and kick
+//   3. pair forces  ball-ball contacts over the half list: thread 0's into the force arrays, seeded
+//                   with gravity, the other threads' into their own accumulators
+//   4. finish       add the accumulators in thread order and the boundary forces, and kick
 //                   v += dt/2 a, omega += dt/2 alpha               (velocity Verlet, second half)
 //
 // Velocity Verlet is second order and symplectic for the springs, so energy does not drift in
@@ -17,7 +18,7 @@
 // nothing). Spheres need no orientation: the angular velocity alone enters the kinematics.
 //
 // Threads work on fixed contiguous particle ranges ("logical threads"), each writing only its
-// own accumulator; the accumulators are summed in thread order. The same input and logical thread
+// own accumulator (thread 0's is the force arrays); the accumulators are summed in thread order. The same input and logical thread
 // count therefore give bit-identical results, however OpenMP schedules the work.
 #include <omp.h>
 
@@ -131,6 +132,7 @@ class Engine {
 
  private:
   struct Accumulator { std::vector<double> fx, fy, fz, tx, ty, tz; };
+  struct ForceView { double *fx, *fy, *fz, *tx, *ty, *tz; };
   struct alignas(64) Tally {  // per thread, on its own cache line
     double dissipated = 0.0;    // by ball-ball contacts [J]
     double max_speed2 = 0.0;    // [m^2/s^2]
@@ -164,8 +166,8 @@ class Engine {
                               std::string("balls flung apart in one step (") + e.what() + ")",
                               "reduce run.time_step (use \"auto\") or check the contact stiffness"});
     }
-    for (auto& a : acc_)
-      for (auto* v : {&a.fx, &a.fy, &a.fz, &a.tx, &a.ty, &a.tz}) v->resize(p_.size());
+    for (std::size_t t = 1; t < acc_.size(); ++t)  // thread 0 needs none (pair_force_target)
+      for (auto* v : {&acc_[t].fx, &acc_[t].fy, &acc_[t].fz, &acc_[t].tx, &acc_[t].ty, &acc_[t].tz}) v->resize(p_.size());
   }
 
   void advance_clock() {
@@ -258,9 +260,13 @@ class Engine {
   // Pass 1 of the batched pair stage (see contact_batch.h); each full batch is flushed.
   template <bool Periodic>
   void pair_forces(int t) {
-    Accumulator& a = acc_[t];
     const std::size_t lo = list_.range_begin(t), hi = list_.range_end(t), span_end = list_.touch_end(t);
-    for (auto* v : {&a.fx, &a.fy, &a.fz, &a.tx, &a.ty, &a.tz}) std::fill(v->begin() + lo, v->begin() + span_end, 0.0);
+    if (t == 0) {
+      set_gravity(lo, span_end);
+    } else {
+      Accumulator& a = acc_[t];
+      for (auto* v : {&a.fx, &a.fy, &a.fz, &a.tx, &a.ty, &a.tz}) std::fill(v->begin() + lo, v->begin() + span_end, 0.0);
+    }
     ContactBatch& batch = batches_[t];
     PairTally tally{0, max_overlap_[t], 0.0};
     const double *__restrict x = p_.x.data(), *__restrict y = p_.y.data(), *__restrict z = p_.z.data();
@@ -302,7 +308,7 @@ class Engine {
   void flush_pairs(int t, PairTally& tally) {
     ContactBatch& b = batches_[t];
     b.template compute_forces<Law, Periodic>(p_, list_, ball_ball_, settings_.time_step);
-    Accumulator& a = acc_[t];
+    const ForceView a = pair_force_target(t);
     const LawLanes& f = b.law;
     for (std::size_t h = 0; h < b.size; ++h) {
       const std::uint32_t k = b.pair[h], i = b.ball_i[h], j = b.ball_j[h];
@@ -329,9 +335,17 @@ class Engine {
     b.size = 0;
   }
 
-  // Stage 4: gravity, the pair accumulators in thread order, the boundary, then the kicks.
-  void finish(int t, bool kick, bool drift) {
-    const std::size_t lo = list_.range_begin(t), hi = list_.range_end(t);
+  // Where thread t's pair forces go. Thread 0 writes straight into the particles' force arrays,
+  // seeded with gravity: its range starts at ball 0, and its balls' forces come first in the sum
+  // anyway. The others write into their own accumulators, which finish() adds in thread order.
+  ForceView pair_force_target(int t) {
+    if (t == 0) return {p_.fx.data(), p_.fy.data(), p_.fz.data(), p_.tx.data(), p_.ty.data(), p_.tz.data()};
+    Accumulator& a = acc_[t];
+    return {a.fx.data(), a.fy.data(), a.fz.data(), a.tx.data(), a.ty.data(), a.tz.data()};
+  }
+
+  // Force = gravity, torque = 0 on balls [lo, hi).
+  void set_gravity(std::size_t lo, std::size_t hi) {
     const Vec3 g = settings_.gravity;
     const double gx = g.x(), gy = g.y(), gz = g.z();
     double *__restrict fx = p_.fx.data(), *__restrict fy = p_.fy.data(), *__restrict fz = p_.fz.data();
@@ -342,15 +356,26 @@ class Engine {
       fx[i] = mass[i] * gx; fy[i] = mass[i] * gy; fz[i] = mass[i] * gz;
       tx[i] = ty[i] = tz[i] = 0.0;
     }
-    for (int s = 0; s <= t; ++s) {  // only threads s <= t reach below range_end(t); fixed order
-      const Accumulator& a = acc_[s];
-      const double *__restrict ax = a.fx.data(), *__restrict ay = a.fy.data(), *__restrict az = a.fz.data();
-      const double *__restrict bx = a.tx.data(), *__restrict by = a.ty.data(), *__restrict bz = a.tz.data();
-      const std::size_t end = std::min(hi, list_.touch_end(s));
+  }
+
+  // Stage 4: the pair accumulators in thread order (gravity and thread 0's pair forces are in
+  // the force arrays already, up to touch_end(0)), the boundary, then the kicks.
+  void finish(int t, bool kick, bool drift) {
+    const std::size_t lo = list_.range_begin(t), hi = list_.range_end(t);
+    if (t > 0) {
+      set_gravity(std::min(hi, std::max(lo, list_.touch_end(0))), hi);
+      double *__restrict fx = p_.fx.data(), *__restrict fy = p_.fy.data(), *__restrict fz = p_.fz.data();
+      double *__restrict tx = p_.tx.data(), *__restrict ty = p_.ty.data(), *__restrict tz = p_.tz.data();
+      for (int s = 1; s <= t; ++s) {  // only threads s <= t reach below range_end(t); fixed order
+        const Accumulator& a = acc_[s];
+        const double *__restrict ax = a.fx.data(), *__restrict ay = a.fy.data(), *__restrict az = a.fz.data();
+        const double *__restrict bx = a.tx.data(), *__restrict by = a.ty.data(), *__restrict bz = a.tz.data();
+        const std::size_t end = std::min(hi, list_.touch_end(s));
 #pragma omp simd
-      for (std::size_t i = lo; i < end; ++i) {
-        fx[i] += ax[i]; fy[i] += ay[i]; fz[i] += az[i];
-        tx[i] += bx[i]; ty[i] += by[i]; tz[i] += bz[i];
+        for (std::size_t i = lo; i < end; ++i) {
+          fx[i] += ax[i]; fy[i] += ay[i]; fz[i] += az[i];
+          tx[i] += bx[i]; ty[i] += by[i]; tz[i] += bz[i];
+        }
       }
     }
     boundary_.template add_forces<Law>(lo, hi, p_, settings_.time_step, t, sink_, escaped_[t]);
