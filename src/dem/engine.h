@@ -18,8 +18,9 @@
 // nothing). Spheres need no orientation: the angular velocity alone enters the kinematics.
 //
 // Threads work on fixed contiguous particle ranges ("logical threads"), each writing only its
-// own accumulator (thread 0's is the force arrays); the accumulators are summed in thread order. The same input and logical thread
-// count therefore give bit-identical results, however OpenMP schedules the work.
+// own accumulator (thread 0's is the force arrays); the accumulators are summed in thread order.
+// The same input and logical thread count therefore give bit-identical results, however OpenMP
+// schedules the work.
 #include <omp.h>
 
 #include <algorithm>
