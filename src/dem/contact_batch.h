@@ -16,6 +16,17 @@
 
 namespace millopt::dem {
 
+// i's centre minus j's for list pair k, with the pair's image shift along z when periodic. The
+// filter and the force pass both take it from here, so they see the same separation.
+template <bool Periodic>
+[[gnu::always_inline]] inline Plain3 pair_separation(const double* x, const double* y, const double* z,
+                                                     const double* shift_z, std::uint32_t i, std::uint32_t j,
+                                                     std::uint32_t k) {
+  double dz = z[i] - z[j];
+  if constexpr (Periodic) dz += shift_z[k];
+  return {x[i] - x[j], y[i] - y[j], dz};
+}
+
 struct ContactBatch {
   static constexpr std::size_t capacity = batch_capacity;
 
@@ -62,11 +73,9 @@ struct ContactBatch {
     for (std::size_t h = 0; h < n_pairs; ++h) {
       const std::uint32_t k = in_k[h], i = owner[k], j = partner[k];
       out_i[h] = i; out_j[h] = j;
-      double dz = z[i] - z[j];
-      if constexpr (Periodic) dz += shift_z[k];
-      const double dx = x[i] - x[j], dy = y[i] - y[j];
-      const double dist = std::sqrt(dx * dx + dy * dy + dz * dz), inv_dist = 1.0 / dist;
-      const Plain3 n(dx * inv_dist, dy * inv_dist, dz * inv_dist);  // from j towards i
+      const Plain3 d = pair_separation<Periodic>(x, y, z, shift_z, i, j, k);
+      const double dist = std::sqrt(dot(d, d)), inv_dist = 1.0 / dist;
+      const Plain3 n = inv_dist * d;  // from j towards i
       const double ri = radius[i], rj = radius[j], rsum = ri + rj;
       const Plain3 w_sum(ri * wx[i] + rj * wx[j], ri * wy[i] + rj * wy[j], ri * wz[i] + rj * wz[j]);
       const Plain3 v_rel = Plain3(vx[i] - vx[j], vy[i] - vy[j], vz[i] - vz[j]) - cross(w_sum, n);

@@ -238,7 +238,7 @@ class Engine {
     boundary_.begin_force_evaluation(time_);
     const int T = settings_.threads;
     const bool periodic = list_.periodic();
-    escaped_.assign(T, invalid);
+    escaped_.assign(T, no_particle);
     double t1 = t0;
 #pragma omp parallel num_threads(T)
     {
@@ -254,7 +254,7 @@ class Engine {
     times_.pair_forces += t1 - t0;
     times_.finish += omp_get_wtime() - t1;
     for (int t = 0; t < T; ++t)
-      if (escaped_[t] != invalid) fail_escaped(escaped_[t]);
+      if (escaped_[t] != no_particle) fail_escaped(escaped_[t]);
   }
 
   // Periodic: the pair's image shift along z is added (the non-periodic step does not load it).
@@ -273,16 +273,15 @@ class Engine {
     const double *__restrict x = p_.x.data(), *__restrict y = p_.y.data(), *__restrict z = p_.z.data();
     const double* __restrict radius = p_.radius.data();
     const std::uint32_t *__restrict owner = list_.owner.data(), *__restrict partner = list_.partner.data();
+    const double* __restrict shift_z = list_.shift_z.data();
     std::uint8_t* __restrict touching = list_.touching.data();
     batch.size = 0;
     // One flat loop over the thread's pairs: a loop per ball would mispredict its exit every ball
     // (about three pairs each).
     for (std::uint32_t k = list_.begin(lo); k < list_.begin(hi); ++k) {
       const std::uint32_t i = owner[k], j = partner[k];
-      double dz = z[i] - z[j];
-      if constexpr (Periodic) dz += list_.shift_z[k];
-      const double dx = x[i] - x[j], dy = y[i] - y[j], rsum = radius[i] + radius[j];
-      const double dist2 = dx * dx + dy * dy + dz * dz;
+      const Plain3 d = pair_separation<Periodic>(x, y, z, shift_z, i, j, k);
+      const double rsum = radius[i] + radius[j], dist2 = dot(d, d);
       const bool apart = dist2 >= rsum * rsum;  // false for a NaN: it counts as touching, to surface it
       // Integer arithmetic, so that the only branch is on the rare end of a contact.
       if (touching[k] & static_cast<std::uint8_t>(apart)) {
@@ -399,7 +398,6 @@ class Engine {
                             "reduce run.time_step, or check the wall stiffness and the ball speed"});
   }
 
-  static constexpr std::size_t invalid = static_cast<std::size_t>(-1);
   const EngineSettings settings_;
   const ContactParams ball_ball_;
   Particles& p_;

@@ -10,6 +10,9 @@
 
 namespace millopt::dem {
 
+// "No particle": e.g. no ball has escaped the boundary yet.
+inline constexpr std::size_t no_particle = static_cast<std::size_t>(-1);
+
 struct Particles {
   // Hot state (SI units: m, m/s, rad/s, N, N m).
   std::vector<double> x, y, z;

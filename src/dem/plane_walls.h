@@ -44,7 +44,7 @@ class PlaneWalls {
           history_.release(i, slot);
           continue;
         }
-        if (sc.overlap > 2.0 * r && escaped == static_cast<std::size_t>(-1)) escaped = i;
+        if (sc.overlap > 2.0 * r && escaped == no_particle) escaped = i;
         batch.add(i, sc, p, walls_[w].velocity, history_, slot, ContactKind::ball_wall);
       }
     }

@@ -107,7 +107,7 @@ class PotWalls {
     for (std::size_t m = 0; m < candidates; ++m) {
       const std::size_t k = index[m], i = lo + k;
       if (!batch.has_room(slots)) flush<Law>(batch, p, dt, thread, sink);
-      if (!add_contacts(i, Vec3(cx[k], cy[k], cz[k]), p, batch) && escaped == static_cast<std::size_t>(-1)) escaped = i;
+      if (!add_contacts(i, Vec3(cx[k], cy[k], cz[k]), p, batch) && escaped == dem::no_particle) escaped = i;
     }
     flush<Law>(batch, p, dt, thread, sink);
   }
