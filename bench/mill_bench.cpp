@@ -19,8 +19,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstdlib>
+#include <fstream>
 #include <map>
 #include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
 
 #include "dem/contact_params.h"
 #include "dem/engine.h"
@@ -71,19 +77,54 @@ struct Scene {
   std::size_t bytes = 0;  // particles, walls and ledger
   double time = 0.0;      // [s] where the last engine left the clock
 
-  explicit Scene(const SceneSpec& spec) {
+  explicit Scene(const SceneSpec& spec, const std::string& key) {
     const std::size_t before = heap_in_use();
-    for (const auto& x : mill::place_balls(spec.pot, ball_diameter, spec.balls, 1))
-      particles.add_sphere(x, ball_diameter / 2, density);
     const double spin = mill::rpm_to_rad_per_s(0.8 * mill::critical_speed_rpm(spec.pot.diameter));
     walls = std::make_unique<Walls>(spec.pot, mill::PotMotion(spin, spec.rocking, 0.05), reference_contact(),
-                                    particles.size(), max_threads);
-    {
+                                    spec.balls, max_threads);
+    if (!load_charge(key)) {
+      for (const auto& x : mill::place_balls(spec.pot, ball_diameter, spec.balls, 1))
+        particles.add_sphere(x, ball_diameter / 2, density);
       Step turn(settings(max_threads), reference_contact(), particles, *walls, ledger);
       turn.run(static_cast<long>((0.05 + spec.turn_time) / time_step));
       time = turn.time();
+      save_charge(key);
     }
     bytes = heap_in_use() - before;
+  }
+
+  // With MILLOPT_BENCH_CACHE=DIR the turned charge is kept in DIR/KEY.charge (positions,
+  // velocities, the clock), so that alternating runs of two builds skip the set-up and start from
+  // the same state. The walls' springs are not kept: the warm-up before timing rebuilds them.
+  static std::string cache_path(const std::string& key) {
+    const char* dir = std::getenv("MILLOPT_BENCH_CACHE");
+    return dir ? std::string(dir) + "/" + key + ".charge" : std::string();
+  }
+  std::vector<std::vector<double>*> state_arrays() {
+    auto& p = particles;
+    return {&p.x, &p.y, &p.z, &p.vx, &p.vy, &p.vz, &p.wx, &p.wy, &p.wz};
+  }
+  bool load_charge(const std::string& key) {
+    const std::string path = cache_path(key);
+    std::ifstream in(path, std::ios::binary);
+    if (path.empty() || !in) return false;
+    std::uint64_t n = 0;
+    in.read(reinterpret_cast<char*>(&n), sizeof n);
+    in.read(reinterpret_cast<char*>(&time), sizeof time);
+    for (std::uint64_t k = 0; k < n; ++k) particles.add_sphere(dem::Vec3::Zero(), ball_diameter / 2, density);
+    for (auto* a : state_arrays()) in.read(reinterpret_cast<char*>(a->data()), static_cast<std::streamsize>(n * sizeof(double)));
+    if (!in) throw std::runtime_error("unreadable bench cache " + path);
+    return true;
+  }
+  void save_charge(const std::string& key) {
+    const std::string path = cache_path(key);
+    if (path.empty()) return;
+    std::ofstream out(path, std::ios::binary);
+    const std::uint64_t n = particles.size();
+    out.write(reinterpret_cast<const char*>(&n), sizeof n);
+    out.write(reinterpret_cast<const char*>(&time), sizeof time);
+    for (auto* a : state_arrays()) out.write(reinterpret_cast<const char*>(a->data()), static_cast<std::streamsize>(n * sizeof(double)));
+    if (!out) throw std::runtime_error("cannot write bench cache " + path);
   }
   dem::EngineSettings settings(int threads) const {
     dem::EngineSettings s;
@@ -98,7 +139,7 @@ template <bool Fins, bool Rocking>
 Scene<Fins, Rocking>& scene(const std::string& key, const SceneSpec& spec) {
   static std::map<std::string, std::unique_ptr<Scene<Fins, Rocking>>> cache;
   auto& s = cache[key];
-  if (!s) s = std::make_unique<Scene<Fins, Rocking>>(spec);
+  if (!s) s = std::make_unique<Scene<Fins, Rocking>>(spec, key);
   return *s;
 }
 
@@ -115,9 +156,9 @@ void run_scene(benchmark::State& state, Scene<Fins, Rocking>& sc) {
   sc.time = engine.time();
 }
 
-void bench_60L_fins(benchmark::State& st) { run_scene(st, scene<true, false>("60L", paper_60L(true))); }
-void bench_60L_no_fins(benchmark::State& st) { run_scene(st, scene<false, false>("60L", paper_60L(false))); }
-void bench_60L_no_fins_general(benchmark::State& st) { run_scene(st, scene<true, true>("60L", paper_60L(false))); }
+void bench_60L_fins(benchmark::State& st) { run_scene(st, scene<true, false>("60L_fins", paper_60L(true))); }
+void bench_60L_no_fins(benchmark::State& st) { run_scene(st, scene<false, false>("60L_no_fins", paper_60L(false))); }
+void bench_60L_no_fins_general(benchmark::State& st) { run_scene(st, scene<true, true>("60L_no_fins_general", paper_60L(false))); }
 void bench_300L_rocking(benchmark::State& st) { run_scene(st, scene<true, true>("300L", paper_300L_rocking())); }
 void bench_scaling(benchmark::State& st) {
   const int balls = static_cast<int>(st.range(1));

@@ -69,15 +69,16 @@ class PotWalls {
   template <class Law, class Sink>
   void add_forces(std::size_t lo, std::size_t hi, dem::Particles& p, double dt, int thread, Sink& sink,
                   std::size_t& escaped) {
-    // Most balls touch nothing: clear of the shell, the fins' reach and the end plates. A
-    // vectorised pass finds the others, and the balls with a contact to release; only they go
-    // through the contact code, with the centres in the pot frame that the pass computed.
+    // Most balls touch nothing. Vectorised passes flag the balls that may touch the shell, an end
+    // plate or a fin, and those with a contact to release; only they go through the contact code,
+    // with the centres in the pot frame that the first pass computed. Each test is the contact
+    // code's own, widened by `margin` so that rounding cannot hide a contact from it.
     NearBalls& near = near_[thread];
     near.resize(hi - lo);
     const Mat3& Q = pose_.orientation;  // pot to world: the centre in the pot frame is Q^T x
     const double q00 = Q(0, 0), q10 = Q(1, 0), q20 = Q(2, 0), q01 = Q(0, 1), q11 = Q(1, 1), q21 = Q(2, 1);
     const double q02 = Q(0, 2), q12 = Q(1, 2), q22 = Q(2, 2);
-    const double R = pot_.radius(), reach = R - (HasFins ? pot_.fins.height : 0.0);
+    const double R = pot_.radius(), margin = 1e-9 * R;
     // A periodic slice has no end plates: no centre is near them.
     const double half_length = pot_.periodic ? INFINITY : 0.5 * pot_.length;
     const double *__restrict x = p.x.data() + lo, *__restrict y = p.y.data() + lo, *__restrict z = p.z.data() + lo;
@@ -91,10 +92,24 @@ class PotWalls {
       const double u = q00 * x[k] + q10 * y[k] + q20 * z[k], v = q01 * x[k] + q11 * y[k] + q21 * z[k];
       const double w = q02 * x[k] + q12 * y[k] + q22 * z[k];
       cx[k] = u; cy[k] = v; cz[k] = w;
-      const double clear = reach - radius[k];
+      const double clear = R - radius[k] - margin;
       // Bitwise, not short-circuit: no branch in the loop.
-      const bool outside = (clear <= 0.0) | (u * u + v * v >= clear * clear) | (std::abs(w) >= half_length - radius[k]);
-      flag[k] = static_cast<std::uint8_t>(outside | (contacts[k] != 0));
+      const bool near_wall = (clear <= 0.0) | (u * u + v * v >= clear * clear) |
+                             (std::abs(w) >= half_length - radius[k] - margin);
+      flag[k] = static_cast<std::uint8_t>(near_wall | (contacts[k] != 0));
+    }
+    if constexpr (HasFins) {
+      // A fin is a box from R - height outwards, width wide: a ball can touch it only within r of
+      // its inner face and of its sides (the tests of add_contacts, one pass per fin).
+      const double inner = R - pot_.fins.height, side = 0.5 * pot_.fins.width;
+      for (std::size_t f = 0; f < fin_cos_.size(); ++f) {
+        const double cs = fin_cos_[f], sn = fin_sin_[f];
+#pragma omp simd
+        for (std::size_t k = 0; k < n; ++k) {
+          const double r = radius[k] + margin, u = cs * cx[k] + sn * cy[k], s = -sn * cx[k] + cs * cy[k];
+          flag[k] |= static_cast<std::uint8_t>((u > inner - r) & (std::abs(s) < side + r));
+        }
+      }
     }
     std::uint32_t* __restrict index = near.index.data();
     std::size_t candidates = 0;
