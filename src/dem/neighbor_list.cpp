@@ -1,5 +1,7 @@
 #include "dem/neighbor_list.h"
 
+#include <omp.h>
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -9,6 +11,7 @@ namespace millopt::dem {
 NeighborList::NeighborList(double skin, int threads) : skin_(skin), threads_(threads) {
   if (!(skin > 0.0) || !std::isfinite(skin)) throw std::invalid_argument("neighbour skin must be positive, in m");
   if (threads < 1) throw std::invalid_argument("thread count must be at least 1");
+  buffers_.resize(static_cast<std::size_t>(threads));
 }
 
 void NeighborList::set_periodic_z(double period, double lower) {
@@ -96,7 +99,6 @@ void NeighborList::sort_into_cells(Particles& p, std::vector<std::uint32_t>& ord
 
 void NeighborList::list_pairs(const Particles& p) {
   const std::size_t n = p.size();
-  std::vector<std::uint32_t> count(n + 1, 0);
   const bool wrap = periodic();
   const double period = period_, half_period = 0.5 * period_;
   auto visit = [&](std::size_t i, auto&& emit) {
@@ -122,25 +124,42 @@ void NeighborList::list_pairs(const Particles& p) {
         }
       }
   };
-#pragma omp parallel for schedule(static) num_threads(threads_)
-  for (std::size_t i = 0; i < n; ++i) {
-    std::uint32_t k = 0;
-    visit(i, [&](std::uint32_t, double) { ++k; });
-    count[i + 1] = k;
-  }
+  // One pass: each thread lists the pairs of a contiguous range of particles into its own buffer,
+  // and the buffers, in range order, are the list (the same for any thread count).
   offsets_.assign(n + 1, 0);
-  for (std::size_t i = 0; i < n; ++i) offsets_[i + 1] = offsets_[i] + count[i + 1];
-  partner.resize(offsets_[n]);
-  owner.resize(offsets_[n]);
-  shift_z.assign(wrap ? offsets_[n] : 0, 0.0);
-#pragma omp parallel for schedule(static) num_threads(threads_)
-  for (std::size_t i = 0; i < n; ++i) {
-    std::uint32_t k = offsets_[i];
-    visit(i, [&](std::uint32_t j, double shift) {
-      if (wrap) shift_z[k] = shift;
-      owner[k] = static_cast<std::uint32_t>(i);
-      partner[k++] = j;
-    });
+  std::vector<std::size_t> range_of(static_cast<std::size_t>(threads_) + 1, n);
+#pragma omp parallel num_threads(threads_)
+  {
+    const std::size_t t = static_cast<std::size_t>(omp_get_thread_num()), T = static_cast<std::size_t>(omp_get_num_threads());
+    const std::size_t lo = n * t / T, hi = n * (t + 1) / T;
+    range_of[t] = lo;
+    PairBuffer& b = buffers_[t];
+    b.partner.clear();
+    b.shift.clear();
+    for (std::size_t i = lo; i < hi; ++i) {
+      visit(i, [&](std::uint32_t j, double shift) {
+        b.partner.push_back(j);
+        if (wrap) b.shift.push_back(shift);
+      });
+      offsets_[i + 1] = static_cast<std::uint32_t>(b.partner.size());  // within the range, for now
+    }
+#pragma omp barrier
+#pragma omp single
+    {
+      range_of[T] = n;
+      std::uint32_t base = 0;
+      for (std::size_t s = 0; s < T; ++s) {
+        for (std::size_t i = range_of[s]; i < range_of[s + 1]; ++i) offsets_[i + 1] += base;
+        base += static_cast<std::uint32_t>(buffers_[s].partner.size());
+      }
+      partner.resize(base);
+      owner.resize(base);
+      shift_z.assign(wrap ? base : 0, 0.0);
+    }
+    std::copy(b.partner.begin(), b.partner.end(), partner.begin() + offsets_[lo]);
+    if (wrap) std::copy(b.shift.begin(), b.shift.end(), shift_z.begin() + offsets_[lo]);
+    for (std::size_t i = lo; i < hi; ++i)
+      std::fill(owner.begin() + offsets_[i], owner.begin() + offsets_[i + 1], static_cast<std::uint32_t>(i));
   }
 }
 

@@ -83,6 +83,12 @@ class NeighborList {
   double origin_[3] = {0, 0, 0};
   int dims_[3] = {0, 0, 0};
   std::vector<std::uint32_t> cell_start_, cell_of_;
+  // Per thread, the pairs it listed at the last build (kept to reuse their storage).
+  struct PairBuffer {
+    std::vector<std::uint32_t> partner;
+    std::vector<double> shift;
+  };
+  std::vector<PairBuffer> buffers_;
 };
 
 }  // namespace millopt::dem
