@@ -83,7 +83,8 @@ template <class Law>
   // by about zeta w dt (25 % at 8 steps per contact, measured).
   // Normal: the work of the force beyond its elastic part, (F_el - F_n) v_n dt; with the clamp
   // the elastic energy released while separating is lost too.
-  double dissipated = (fn_elastic - fn) * (vn + 0.5 * dt * fn / m_eff) * dt;
+  const double half_dt_per_mass = 0.5 * dt / m_eff;  // one division for both loss terms
+  double dissipated = (fn_elastic - fn) * (vn + half_dt_per_mass * fn) * dt;
 
   const Plain3 vt = v_rel - vn * n;
   // Rotate the stored displacement into the current tangent plane, keeping its length.
@@ -106,7 +107,7 @@ template <class Law>
   spring.y = sliding ? reset * ft.y : spring.y;
   spring.z = sliding ? reset * ft.z : spring.z;
   // Tangential: the work done on the contact less the change of the spring's stored energy.
-  dissipated += -(dot(ft, vt) + 1.75 * dt * dot(ft, ft) / m_eff) * dt - (0.5 * s.kt * dot(spring, spring) - stored_before);
+  dissipated += -(dot(ft, vt) + 3.5 * half_dt_per_mass * dot(ft, ft)) * dt - (0.5 * s.kt * dot(spring, spring) - stored_before);
   return {fn * n + ft, ft, fn, clamped, dissipated};
 }
 
