@@ -3,8 +3,9 @@
 // law runs vectorised across contacts (law_lanes.h):
 //   1. filter  (scalar, without branches): the list's pairs that overlap; only their list index
 //              is kept (one store a pair: the filter sees every pair, most of them apart);
-//   2. forces  (SIMD, this file): each pair's separation again, its normal, overlap, relative
-//              velocity, m* and R* into the law's lanes, then the law;
+//   2. forces  (this file): each pair's separation again, its velocities, radii and masses into
+//              lanes (scalar loads), then, vectorised, its normal, overlap, relative velocity, m*
+//              and R*, and the law;
 //   3. scatter (scalar): springs back to the list, onsets to the sink, forces to the accumulators.
 // The engine flushes the batch (passes 2 and 3) whenever it is full, so it stays in cache.
 #include <cmath>
@@ -51,6 +52,44 @@ struct ContactBatch {
   // law. Periodic: the pair's image shift along z is added, as in the filter.
   template <class Law, bool Periodic>
   void compute_forces(const Particles& p, const NeighborList& list, const ContactParams& params, double dt) {
+    gather<Periodic>(p, list);
+    // Plain pointers: gcc does not vectorise through the arrays of `this`.
+    double *__restrict nx = law.nx.data(), *__restrict ny = law.ny.data(), *__restrict nz = law.nz.data();
+    double *__restrict lvx = law.vx.data(), *__restrict lvy = law.vy.data(), *__restrict lvz = law.vz.data();
+    double *__restrict overlap = law.overlap.data(), *__restrict m_eff = law.m_eff.data(), *__restrict r_eff = law.r_eff.data();
+    const double *__restrict wsx = w_sum_x.data(), *__restrict wsy = w_sum_y.data(), *__restrict wsz = w_sum_z.data();
+    const double *__restrict in_rj = radius_j.data(), *__restrict in_mj = mass_j.data();
+    double *__restrict out_mass = impact_mass.data(), *__restrict out_vn = normal_speed.data(),
+           *__restrict out_v2 = speed2.data();
+    const std::size_t n_pairs = size;
+#pragma GCC ivdep
+    for (std::size_t h = 0; h < n_pairs; ++h) {
+      // In: the separation in n, the velocity difference in v, r_i and m_i in R* and m*.
+      const Plain3 d(nx[h], ny[h], nz[h]);
+      const double dist = std::sqrt(dot(d, d)), inv_dist = 1.0 / dist;
+      const Plain3 n = inv_dist * d;  // from j towards i
+      const double ri = r_eff[h], rj = in_rj[h], rsum = ri + rj;
+      const Plain3 v_rel = Plain3(lvx[h], lvy[h], lvz[h]) - cross(Plain3(wsx[h], wsy[h], wsz[h]), n);
+      const double mi = m_eff[h], mj = in_mj[h], m = mi * mj / (mi + mj);
+      nx[h] = n.x; ny[h] = n.y; nz[h] = n.z; overlap[h] = rsum - dist;
+      lvx[h] = v_rel.x; lvy[h] = v_rel.y; lvz[h] = v_rel.z;
+      m_eff[h] = m; r_eff[h] = ri * rj / rsum;
+      out_mass[h] = 2.0 * m;  // the ball mass m of paper Eq. 10 for equal balls
+      out_vn[h] = dot(v_rel, n);
+      out_v2[h] = dot(v_rel, v_rel);
+    }
+    law.size = n_pairs;
+    law.template run<Law>(params, dt);
+  }
+
+ private:
+  // Lanes that only the force pass uses: the sum r_i w_i + r_j w_j, r_j and m_j.
+  alignas(64) Lanes<double> w_sum_x, w_sum_y, w_sum_z, radius_j, mass_j;
+
+  // The pairs' balls into the lanes, in scalar loads: on some cores (AMD Zen 4) gather
+  // instructions cost more than the arithmetic they feed, so the force pass reads only lanes.
+  template <bool Periodic>
+  [[gnu::optimize("no-tree-vectorize")]] void gather(const Particles& p, const NeighborList& list) {
     const double *__restrict x = p.x.data(), *__restrict y = p.y.data(), *__restrict z = p.z.data();
     const std::uint32_t *__restrict owner = list.owner.data(), *__restrict partner = list.partner.data();
     const double* __restrict shift_z = list.shift_z.data();
@@ -59,37 +98,18 @@ struct ContactBatch {
     const double *__restrict radius = p.radius.data(), *__restrict mass = p.mass.data();
     const double *__restrict spx = list.spring_x.data(), *__restrict spy = list.spring_y.data(),
                  *__restrict spz = list.spring_z.data();
-    // Plain pointers: gcc does not vectorise through the arrays of `this`.
-    const std::uint32_t* __restrict in_k = pair.data();
-    std::uint32_t *__restrict out_i = ball_i.data(), *__restrict out_j = ball_j.data();
-    double *__restrict out_mass = impact_mass.data(), *__restrict out_vn = normal_speed.data(),
-           *__restrict out_v2 = speed2.data();
-    double *__restrict nx = law.nx.data(), *__restrict ny = law.ny.data(), *__restrict nz = law.nz.data();
-    double *__restrict lvx = law.vx.data(), *__restrict lvy = law.vy.data(), *__restrict lvz = law.vz.data();
-    double *__restrict overlap = law.overlap.data(), *__restrict m_eff = law.m_eff.data(), *__restrict r_eff = law.r_eff.data();
-    double *__restrict sx = law.sx.data(), *__restrict sy = law.sy.data(), *__restrict sz = law.sz.data();
-    const std::size_t n_pairs = size;
-#pragma GCC ivdep
-    for (std::size_t h = 0; h < n_pairs; ++h) {
-      const std::uint32_t k = in_k[h], i = owner[k], j = partner[k];
-      out_i[h] = i; out_j[h] = j;
+    for (std::size_t h = 0; h < size; ++h) {
+      const std::uint32_t k = pair[h], i = owner[k], j = partner[k];
+      ball_i[h] = i; ball_j[h] = j;
       const Plain3 d = pair_separation<Periodic>(x, y, z, shift_z, i, j, k);
-      const double dist = std::sqrt(dot(d, d)), inv_dist = 1.0 / dist;
-      const Plain3 n = inv_dist * d;  // from j towards i
-      const double ri = radius[i], rj = radius[j], rsum = ri + rj;
-      const Plain3 w_sum(ri * wx[i] + rj * wx[j], ri * wy[i] + rj * wy[j], ri * wz[i] + rj * wz[j]);
-      const Plain3 v_rel = Plain3(vx[i] - vx[j], vy[i] - vy[j], vz[i] - vz[j]) - cross(w_sum, n);
-      const double mi = mass[i], mj = mass[j], m = mi * mj / (mi + mj);
-      nx[h] = n.x; ny[h] = n.y; nz[h] = n.z; overlap[h] = rsum - dist;
-      lvx[h] = v_rel.x; lvy[h] = v_rel.y; lvz[h] = v_rel.z;
-      m_eff[h] = m; r_eff[h] = ri * rj / rsum;
-      sx[h] = spx[k]; sy[h] = spy[k]; sz[h] = spz[k];
-      out_mass[h] = 2.0 * m;  // the ball mass m of paper Eq. 10 for equal balls
-      out_vn[h] = dot(v_rel, n);
-      out_v2[h] = dot(v_rel, v_rel);
+      const double ri = radius[i], rj = radius[j];
+      law.nx[h] = d.x; law.ny[h] = d.y; law.nz[h] = d.z;
+      law.vx[h] = vx[i] - vx[j]; law.vy[h] = vy[i] - vy[j]; law.vz[h] = vz[i] - vz[j];
+      w_sum_x[h] = ri * wx[i] + rj * wx[j]; w_sum_y[h] = ri * wy[i] + rj * wy[j]; w_sum_z[h] = ri * wz[i] + rj * wz[j];
+      law.r_eff[h] = ri; radius_j[h] = rj;
+      law.m_eff[h] = mass[i]; mass_j[h] = mass[j];
+      law.sx[h] = spx[k]; law.sy[h] = spy[k]; law.sz[h] = spz[k];
     }
-    law.size = n_pairs;
-    law.template run<Law>(params, dt);
   }
 };
 
