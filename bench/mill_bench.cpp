@@ -7,8 +7,9 @@
 //   300L_rocking     the 300 L pot (D 590 mm, L 1185 mm, 3 fins 40 x 10 mm, 39120 balls), rocking
 //                    30 deg at 12 swings per minute
 //   scaling/N        the 60 L pot scaled so that it holds N balls (same fill, fins, 0.8 Nc)
-// Each scene is charged and turned once per process (outside the timed loop, ~10-300 s), then every
-// run builds a fresh engine on it and warms it up before timing.
+// Each scene is charged and turned once per process (outside the timed loop, ~10-300 s; with
+// MILLOPT_BENCH_CACHE=DIR once per DIR), then every run builds a fresh engine on it and warms it
+// up before timing.
 //
 //   build/bench/mill_bench --benchmark_filter='60L|300L' --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 //   build/bench/mill_bench --benchmark_filter=scaling --benchmark_repetitions=3 --benchmark_report_aggregates_only=true
