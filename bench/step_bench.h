@@ -22,9 +22,13 @@ inline std::size_t heap_in_use() {
 }
 
 // Table 1 materials for balls and wall, Hertz-Mindlin damped for e = 0.2, mu = 0.8.
-inline dem::ContactParams reference_contact() {
-  const double zeta = dem::damping_ratio_for_restitution(dem::ContactLaw::hertz_mindlin, 0.2);
-  return dem::make_contact_params({3.5e8, 0.23}, {3.5e8, 0.23}, 0.8, zeta);
+// Computed once: the restitution inversion is most of a cached scene's untimed cost per run.
+inline const dem::ContactParams& reference_contact() {
+  static const dem::ContactParams params = [] {
+    const double zeta = dem::damping_ratio_for_restitution(dem::ContactLaw::hertz_mindlin, 0.2);
+    return dem::make_contact_params({3.5e8, 0.23}, {3.5e8, 0.23}, 0.8, zeta);
+  }();
+  return params;
 }
 
 // `bytes`: the heap the scene and the engine hold [bytes].
