@@ -77,9 +77,11 @@ struct Scene {
   mill::ImpactLedger ledger{max_threads, mill::ImpactSpeed::full};
   std::size_t bytes = 0;  // particles, walls and ledger
   double time = 0.0;      // [s] where the last engine left the clock
+  std::uint64_t balls_expected_ = 0;  // the scene's ball count, which a cached charge must match
 
   explicit Scene(const SceneSpec& spec, const std::string& key) {
     const std::size_t before = heap_in_use();
+    balls_expected_ = static_cast<std::uint64_t>(spec.balls);
     const double spin = mill::rpm_to_rad_per_s(0.8 * mill::critical_speed_rpm(spec.pot.diameter));
     walls = std::make_unique<Walls>(spec.pot, mill::PotMotion(spin, spec.rocking, 0.05), reference_contact(),
                                     spec.balls, max_threads);
@@ -112,6 +114,9 @@ struct Scene {
     std::uint64_t n = 0;
     in.read(reinterpret_cast<char*>(&n), sizeof n);
     in.read(reinterpret_cast<char*>(&time), sizeof time);
+    if (n != balls_expected_)  // a charge of another scene: the walls' history is sized for this one
+      throw std::runtime_error("bench cache " + path + " holds " + std::to_string(n) + " balls, expected " +
+                               std::to_string(balls_expected_) + ": delete it");
     for (std::uint64_t k = 0; k < n; ++k) particles.add_sphere(dem::Vec3::Zero(), ball_diameter / 2, density);
     for (auto* a : state_arrays()) in.read(reinterpret_cast<char*>(a->data()), static_cast<std::streamsize>(n * sizeof(double)));
     if (!in) throw std::runtime_error("unreadable bench cache " + path);
