@@ -5,9 +5,10 @@
 //   1. kick-drift   v += dt/2 a, omega += dt/2 alpha, x += dt v   (velocity Verlet, first half;
 //                   after the first step of a run() call, fused into stage 4 of the step before)
 //   2. neighbours   rebuild the Verlet list when a ball moved more than skin/2
-//   3. pair forces  ball-ball contacts over the half list: thread 0's into the force arrays, seeded
-//                   with gravity, the other threads' into their own accumulators
-//   4. finish       add the accumulators in thread order and the boundary forces, and kick
+//   3. pair forces  ball-ball contacts over the half list, each thread's into the force arrays of
+//                   its own balls (seeded with gravity) and into a small halo accumulator for the
+//                   balls beyond its range that its pairs reach
+//   4. finish       add the lower threads' halos in thread order and the boundary forces, and kick
 //                   v += dt/2 a, omega += dt/2 alpha               (velocity Verlet, second half)
 //
 // Velocity Verlet is second order and symplectic for the springs, so energy does not drift in
@@ -17,8 +18,10 @@
 // removes (restitution_test measures it; a full-step velocity predictor was tried and gained
 // nothing). Spheres need no orientation: the angular velocity alone enters the kinematics.
 //
-// Threads work on fixed contiguous particle ranges ("logical threads"), each writing only its
-// own accumulator (thread 0's is the force arrays); the accumulators are summed in thread order.
+// Threads work on fixed contiguous particle ranges ("logical threads"), each writing only its own
+// balls' forces and its own halo; the halos are added in thread order. The list is in cell order
+// and j > i, so a range's pairs reach only a cell layer or two beyond it: the halo is a small
+// fraction of the range, not an accumulator over all the balls.
 // The same input and logical thread count therefore give bit-identical results, however OpenMP
 // schedules the work.
 #include <omp.h>
@@ -62,7 +65,7 @@ class Engine {
   Engine(const EngineSettings& settings, const ContactParams& ball_ball, Particles& particles, Boundary& boundary,
          Sink& sink)
       : settings_(checked(settings, particles)), ball_ball_(ball_ball), p_(particles), boundary_(boundary),
-        sink_(sink), list_(settings_.skin, settings_.threads), acc_(settings_.threads),
+        sink_(sink), list_(settings_.skin, settings_.threads), halo_(settings_.threads),
         batches_(settings_.threads), clamps_(settings_.threads, 0), max_overlap_(settings_.threads, 0.0),
         tallies_(settings_.threads),
         time_(settings_.start_time) {
@@ -132,7 +135,11 @@ class Engine {
   }
 
  private:
-  struct Accumulator { std::vector<double> fx, fy, fz, tx, ty, tz; };
+  // Forces and torques on balls [first, first + size) beyond a thread's range.
+  struct Halo {
+    std::size_t first = 0;
+    std::vector<double> fx, fy, fz, tx, ty, tz;
+  };
   struct ForceView { double *fx, *fy, *fz, *tx, *ty, *tz; };
   struct alignas(64) Tally {  // per thread, on its own cache line
     double dissipated = 0.0;    // by ball-ball contacts [J]
@@ -167,8 +174,11 @@ class Engine {
                               std::string("balls flung apart in one step (") + e.what() + ")",
                               "reduce run.time_step (use \"auto\") or check the contact stiffness"});
     }
-    for (std::size_t t = 1; t < acc_.size(); ++t)  // thread 0 needs none (pair_force_target)
-      for (auto* v : {&acc_[t].fx, &acc_[t].fy, &acc_[t].fz, &acc_[t].tx, &acc_[t].ty, &acc_[t].tz}) v->resize(p_.size());
+    for (int t = 0; t < settings_.threads; ++t) {
+      Halo& h = halo_[t];
+      h.first = list_.range_end(t);
+      for (auto* v : {&h.fx, &h.fy, &h.fz, &h.tx, &h.ty, &h.tz}) v->resize(list_.touch_end(t) - h.first);
+    }
   }
 
   void advance_clock() {
@@ -261,13 +271,10 @@ class Engine {
   // Pass 1 of the batched pair stage (see contact_batch.h); each full batch is flushed.
   template <bool Periodic>
   void pair_forces(int t) {
-    const std::size_t lo = list_.range_begin(t), hi = list_.range_end(t), span_end = list_.touch_end(t);
-    if (t == 0) {
-      set_gravity(lo, span_end);
-    } else {
-      Accumulator& a = acc_[t];
-      for (auto* v : {&a.fx, &a.fy, &a.fz, &a.tx, &a.ty, &a.tz}) std::fill(v->begin() + lo, v->begin() + span_end, 0.0);
-    }
+    const std::size_t lo = list_.range_begin(t), hi = list_.range_end(t);
+    set_gravity(lo, hi);
+    Halo& h = halo_[t];
+    for (auto* v : {&h.fx, &h.fy, &h.fz, &h.tx, &h.ty, &h.tz}) std::fill(v->begin(), v->end(), 0.0);
     ContactBatch& batch = batches_[t];
     PairTally tally{0, max_overlap_[t], 0.0};
     const double *__restrict x = p_.x.data(), *__restrict y = p_.y.data(), *__restrict z = p_.z.data();
@@ -308,7 +315,11 @@ class Engine {
   void flush_pairs(int t, PairTally& tally) {
     ContactBatch& b = batches_[t];
     b.template compute_forces<Law, Periodic>(p_, list_, ball_ball_, settings_.time_step);
-    const ForceView a = pair_force_target(t);
+    // Ball i is in the thread's range; ball j is too, or in its halo (no branch: a pointer pair).
+    const ForceView own{p_.fx.data(), p_.fy.data(), p_.fz.data(), p_.tx.data(), p_.ty.data(), p_.tz.data()};
+    Halo& hl = halo_[t];
+    const ForceView target[2] = {own, {hl.fx.data(), hl.fy.data(), hl.fz.data(), hl.tx.data(), hl.ty.data(), hl.tz.data()}};
+    const std::size_t halo_first = hl.first;
     const LawLanes& f = b.law;
     for (std::size_t h = 0; h < b.size; ++h) {
       const std::uint32_t k = b.pair[h], i = b.ball_i[h], j = b.ball_j[h];
@@ -327,21 +338,15 @@ class Engine {
       // n x F_t: the torque on a ball of radius r is -r n x F_t, for i and for j alike.
       const double cx = f.ny[h] * f.tz[h] - f.nz[h] * f.ty[h], cy = f.nz[h] * f.tx[h] - f.nx[h] * f.tz[h],
                    cz = f.nx[h] * f.ty[h] - f.ny[h] * f.tx[h];
-      a.fx[i] += f.fx[h]; a.fy[i] += f.fy[h]; a.fz[i] += f.fz[h];
-      a.fx[j] -= f.fx[h]; a.fy[j] -= f.fy[h]; a.fz[j] -= f.fz[h];
-      a.tx[i] -= ri * cx; a.ty[i] -= ri * cy; a.tz[i] -= ri * cz;
-      a.tx[j] -= rj * cx; a.ty[j] -= rj * cy; a.tz[j] -= rj * cz;
+      const bool beyond = j >= halo_first;
+      const ForceView& b_j = target[beyond];
+      const std::size_t jj = beyond ? j - halo_first : j;
+      own.fx[i] += f.fx[h]; own.fy[i] += f.fy[h]; own.fz[i] += f.fz[h];
+      b_j.fx[jj] -= f.fx[h]; b_j.fy[jj] -= f.fy[h]; b_j.fz[jj] -= f.fz[h];
+      own.tx[i] -= ri * cx; own.ty[i] -= ri * cy; own.tz[i] -= ri * cz;
+      b_j.tx[jj] -= rj * cx; b_j.ty[jj] -= rj * cy; b_j.tz[jj] -= rj * cz;
     }
     b.size = 0;
-  }
-
-  // Where thread t's pair forces go. Thread 0 writes straight into the particles' force arrays,
-  // seeded with gravity: its range starts at ball 0, and its balls' forces come first in the sum
-  // anyway. The others write into their own accumulators, which finish() adds in thread order.
-  ForceView pair_force_target(int t) {
-    if (t == 0) return {p_.fx.data(), p_.fy.data(), p_.fz.data(), p_.tx.data(), p_.ty.data(), p_.tz.data()};
-    Accumulator& a = acc_[t];
-    return {a.fx.data(), a.fy.data(), a.fz.data(), a.tx.data(), a.ty.data(), a.tz.data()};
   }
 
   // Force = gravity, torque = 0 on balls [lo, hi).
@@ -358,24 +363,24 @@ class Engine {
     }
   }
 
-  // Stage 4: the pair accumulators in thread order (gravity and thread 0's pair forces are in
-  // the force arrays already, up to touch_end(0)), the boundary, then the kicks.
+  // Stage 4: the lower threads' halos in thread order (gravity and the thread's own pair forces
+  // are in the force arrays already), the boundary, then the kicks.
   void finish(int t, bool kick, bool drift) {
     const std::size_t lo = list_.range_begin(t), hi = list_.range_end(t);
-    if (t > 0) {
-      set_gravity(std::min(hi, std::max(lo, list_.touch_end(0))), hi);
-      double *__restrict fx = p_.fx.data(), *__restrict fy = p_.fy.data(), *__restrict fz = p_.fz.data();
-      double *__restrict tx = p_.tx.data(), *__restrict ty = p_.ty.data(), *__restrict tz = p_.tz.data();
-      for (int s = 1; s <= t; ++s) {  // only threads s <= t reach below range_end(t); fixed order
-        const Accumulator& a = acc_[s];
-        const double *__restrict ax = a.fx.data(), *__restrict ay = a.fy.data(), *__restrict az = a.fz.data();
-        const double *__restrict bx = a.tx.data(), *__restrict by = a.ty.data(), *__restrict bz = a.tz.data();
-        const std::size_t end = std::min(hi, list_.touch_end(s));
+    for (int s = 0; s < t; ++s) {  // fixed order
+      const Halo& h = halo_[s];
+      const std::size_t end = std::min(hi, h.first + h.fx.size());
+      if (end <= lo) continue;
+      const std::size_t shift = lo - h.first;  // a halo starts at its thread's range end <= lo
+      const double *__restrict ax = h.fx.data() + shift, *__restrict ay = h.fy.data() + shift, *__restrict az = h.fz.data() + shift;
+      const double *__restrict bx = h.tx.data() + shift, *__restrict by = h.ty.data() + shift, *__restrict bz = h.tz.data() + shift;
+      double *__restrict ox = p_.fx.data() + lo, *__restrict oy = p_.fy.data() + lo, *__restrict oz = p_.fz.data() + lo;
+      double *__restrict px = p_.tx.data() + lo, *__restrict py = p_.ty.data() + lo, *__restrict pz = p_.tz.data() + lo;
+      const std::size_t n = end - lo;
 #pragma omp simd
-        for (std::size_t i = lo; i < end; ++i) {
-          fx[i] += ax[i]; fy[i] += ay[i]; fz[i] += az[i];
-          tx[i] += bx[i]; ty[i] += by[i]; tz[i] += bz[i];
-        }
+      for (std::size_t k = 0; k < n; ++k) {
+        ox[k] += ax[k]; oy[k] += ay[k]; oz[k] += az[k];
+        px[k] += bx[k]; py[k] += by[k]; pz[k] += bz[k];
       }
     }
     boundary_.template add_forces<Law>(lo, hi, p_, settings_.time_step, t, sink_, escaped_[t]);
@@ -404,7 +409,7 @@ class Engine {
   Boundary& boundary_;
   Sink& sink_;
   NeighborList list_;
-  std::vector<Accumulator> acc_;
+  std::vector<Halo> halo_;
   std::vector<ContactBatch> batches_;
   std::vector<long> clamps_;
   std::vector<double> max_overlap_;

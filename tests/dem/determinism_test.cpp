@@ -1,6 +1,10 @@
-// Same input and thread count: bit-identical. 1 and 2 threads: the same statistics.
+// Same input and thread count: bit-identical. Other thread counts: the same forces up to the
+// order of the sums, and the same statistics.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
+#include <cmath>
 #include <cstring>
 
 #include "scenes.h"
@@ -13,9 +17,10 @@ struct BedResult {
   double mean_height;
 };
 
-BedResult settle(int threads) {
-  const double box = 0.13;
-  Particles p = testing::random_bed(500, box, 21);
+constexpr double box = 0.13;  // [m]
+
+// `steps` steps of the bed `p` in the box on `threads` threads; returns the touching pairs.
+std::size_t run_bed(Particles& p, int threads, long steps) {
   const ContactParams c = make_contact_params(testing::table1_material(), testing::table1_material(), 0.8, 1.0);
   PlaneWalls walls(testing::box_walls(box), c, p.size());
   NullImpactSink sink;
@@ -23,7 +28,13 @@ BedResult settle(int threads) {
   s.time_step = 4e-6;  // the linear law at Table 1 stiffness is unstable in a dense bed at 1e-5
   s.threads = threads;
   Engine<LinearVoigt, PlaneWalls, NullImpactSink> engine(s, c, p, walls, sink);
-  engine.run(75000);  // 0.3 s: fallen and settled
+  engine.run(steps);
+  return engine.touching_pairs();
+}
+
+BedResult settle(int threads) {
+  Particles p = testing::random_bed(500, box, 21);
+  run_bed(p, threads, 75000);  // 0.3 s: fallen and settled
   BedResult r{std::vector<double>(p.size()), std::vector<double>(p.size()), std::vector<double>(p.size()), 0};
   for (std::size_t i = 0; i < p.size(); ++i) {
     r.x[p.id[i]] = p.x[i];
@@ -46,6 +57,35 @@ TEST(Determinism, OneAndTwoThreadsGiveTheSameBed) {
   // A settled bed of 500 balls in a 12 cm box: the mean height agrees to well under a radius.
   EXPECT_NEAR(a.mean_height, b.mean_height, 0.1 * testing::ball_radius);
   EXPECT_LT(a.mean_height, 0.06) << "the bed must have settled";
+}
+
+// Each thread's pairs reach beyond its range into a halo, added to the balls' forces after the
+// pair stage. With 7 threads on 500 balls a range (~70 balls) is thinner than a cell layer, so
+// halos span several ranges. The forces on every ball must equal the one-thread forces up to
+// the rounding of a different summation order.
+TEST(Determinism, AnyThreadCountGivesTheSameForces) {
+  Particles packed = testing::random_bed(500, box, 21);
+  run_bed(packed, 1, 75000);  // 0.3 s: fallen into a bed, most balls touching
+  std::vector<std::array<double, 6>> reference;  // force and torque in caller-id order, 1 thread
+  for (int threads : {1, 2, 3, 4, 7}) {
+    Particles p = packed;
+    // The list and one force evaluation.
+    ASSERT_GT(run_bed(p, threads, 0), 400u) << "the bed must be packed";
+    std::vector<std::array<double, 6>> f(p.size());
+    double scale = 0;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      f[p.id[i]] = {p.fx[i], p.fy[i], p.fz[i], p.tx[i], p.ty[i], p.tz[i]};
+      scale = std::max({scale, std::abs(p.fx[i]), std::abs(p.fy[i]), std::abs(p.fz[i])});
+    }
+    if (threads == 1) {
+      reference = f;
+      continue;
+    }
+    for (std::size_t b = 0; b < f.size(); ++b)
+      for (int k = 0; k < 6; ++k)
+        ASSERT_NEAR(f[b][k], reference[b][k], 1e-11 * scale * (k < 3 ? 1.0 : testing::ball_radius))
+            << "ball " << b << " component " << k << " at " << threads << " threads";
+  }
 }
 
 }  // namespace
