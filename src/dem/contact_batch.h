@@ -8,6 +8,7 @@
 //              and R*, and the law;
 //   3. scatter (scalar): springs back to the list, onsets to the sink, forces to the accumulators.
 // The engine flushes the batch (passes 2 and 3) whenever it is full, so it stays in cache.
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 
@@ -71,7 +72,9 @@ struct ContactBatch {
       const double ri = r_eff[h], rj = in_rj[h], rsum = ri + rj;
       const Plain3 v_rel = Plain3(lvx[h], lvy[h], lvz[h]) - cross(Plain3(wsx[h], wsy[h], wsz[h]), n);
       const double mi = m_eff[h], mj = in_mj[h], m = mi * mj / (mi + mj);
-      nx[h] = n.x; ny[h] = n.y; nz[h] = n.z; overlap[h] = rsum - dist;
+      // The filter found dist^2 < rsum^2; should its rounding differ from this square root's, a
+      // grazing pair gets 0, not -1 ulp (Hertz takes its square root). A NaN passes through.
+      nx[h] = n.x; ny[h] = n.y; nz[h] = n.z; overlap[h] = std::max(rsum - dist, 0.0);
       lvx[h] = v_rel.x; lvy[h] = v_rel.y; lvz[h] = v_rel.z;
       m_eff[h] = m; r_eff[h] = ri * rj / rsum;
       out_mass[h] = 2.0 * m;  // the ball mass m of paper Eq. 10 for equal balls

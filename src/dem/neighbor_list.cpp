@@ -127,12 +127,11 @@ void NeighborList::list_pairs(const Particles& p) {
   // One pass: each thread lists the pairs of a contiguous range of particles into its own buffer,
   // and the buffers, in range order, are the list (the same for any thread count).
   offsets_.assign(n + 1, 0);
-  std::vector<std::size_t> range_of(static_cast<std::size_t>(threads_) + 1, n);
 #pragma omp parallel num_threads(threads_)
   {
     const std::size_t t = static_cast<std::size_t>(omp_get_thread_num()), T = static_cast<std::size_t>(omp_get_num_threads());
-    const std::size_t lo = n * t / T, hi = n * (t + 1) / T;
-    range_of[t] = lo;
+    const auto start = [n, T](std::size_t s) { return n * s / T; };  // of thread s's range
+    const std::size_t lo = start(t), hi = start(t + 1);
     PairBuffer& b = buffers_[t];
     b.partner.clear();
     b.shift.clear();
@@ -146,10 +145,9 @@ void NeighborList::list_pairs(const Particles& p) {
 #pragma omp barrier
 #pragma omp single
     {
-      range_of[T] = n;
       std::uint32_t base = 0;
       for (std::size_t s = 0; s < T; ++s) {
-        for (std::size_t i = range_of[s]; i < range_of[s + 1]; ++i) offsets_[i + 1] += base;
+        for (std::size_t i = start(s); i < start(s + 1); ++i) offsets_[i + 1] += base;
         base += static_cast<std::uint32_t>(buffers_[s].partner.size());
       }
       partner.resize(base);
