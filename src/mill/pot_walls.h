@@ -70,9 +70,10 @@ class PotWalls {
   void add_forces(std::size_t lo, std::size_t hi, dem::Particles& p, double dt, int thread, Sink& sink,
                   std::size_t& escaped) {
     // Most balls touch nothing. Vectorised passes flag the balls that may touch the shell, an end
-    // plate or a fin, and those with a contact to release; only they go through the contact code,
-    // with the centres in the pot frame that the first pass computed. Each test is the contact
-    // code's own, widened by `margin` so that rounding cannot hide a contact from it.
+    // plate or a fin, and those with a contact to release; only they go through the contact code.
+    // The passes write one flag a ball and nothing else (the pot-frame centres are recomputed for
+    // the flagged balls only). Each test is the contact code's own, widened by `margin` so that
+    // rounding cannot hide a contact from it.
     NearBalls& near = near_[thread];
     near.resize(hi - lo);
     const Mat3& Q = pose_.orientation;  // pot to world: the centre in the pot frame is Q^T x
@@ -84,14 +85,12 @@ class PotWalls {
     const double *__restrict x = p.x.data() + lo, *__restrict y = p.y.data() + lo, *__restrict z = p.z.data() + lo;
     const double* __restrict radius = p.radius.data() + lo;
     const std::uint8_t* __restrict contacts = history_.contacts.data() + lo;
-    double *__restrict cx = near.x.data(), *__restrict cy = near.y.data(), *__restrict cz = near.z.data();
     std::uint8_t* __restrict flag = near.flag.data();
     const std::size_t n = hi - lo;
 #pragma omp simd
     for (std::size_t k = 0; k < n; ++k) {
       const double u = q00 * x[k] + q10 * y[k] + q20 * z[k], v = q01 * x[k] + q11 * y[k] + q21 * z[k];
       const double w = q02 * x[k] + q12 * y[k] + q22 * z[k];
-      cx[k] = u; cy[k] = v; cz[k] = w;
       const double clear = R - radius[k] - margin;
       // Bitwise, not short-circuit: no branch in the loop.
       const bool near_wall = (clear <= 0.0) | (u * u + v * v >= clear * clear) |
@@ -103,10 +102,13 @@ class PotWalls {
       // its inner face and of its sides (the tests of add_contacts, one pass per fin).
       const double inner = R - pot_.fins.height, side = 0.5 * pot_.fins.width;
       for (std::size_t f = 0; f < fin_cos_.size(); ++f) {
+        // The fin's radial (u) and tangential (s) directions in the world frame.
         const double cs = fin_cos_[f], sn = fin_sin_[f];
+        const double ux = cs * q00 + sn * q01, uy = cs * q10 + sn * q11, uz = cs * q20 + sn * q21;
+        const double sx = cs * q01 - sn * q00, sy = cs * q11 - sn * q10, sz = cs * q21 - sn * q20;
 #pragma omp simd
         for (std::size_t k = 0; k < n; ++k) {
-          const double r = radius[k] + margin, u = cs * cx[k] + sn * cy[k], s = -sn * cx[k] + cs * cy[k];
+          const double r = radius[k] + margin, u = ux * x[k] + uy * y[k] + uz * z[k], s = sx * x[k] + sy * y[k] + sz * z[k];
           flag[k] |= static_cast<std::uint8_t>((u > inner - r) & (std::abs(s) < side + r));
         }
       }
@@ -122,7 +124,7 @@ class PotWalls {
     for (std::size_t m = 0; m < candidates; ++m) {
       const std::size_t k = index[m], i = lo + k;
       if (!batch.has_room(slots)) flush<Law>(batch, p, dt, thread, sink);
-      if (!add_contacts(i, Vec3(cx[k], cy[k], cz[k]), p, batch) && escaped == dem::no_particle) escaped = i;
+      if (!add_contacts(i, Q.transpose() * Vec3(x[k], y[k], z[k]), p, batch) && escaped == dem::no_particle) escaped = i;
     }
     flush<Law>(batch, p, dt, thread, sink);
   }
@@ -170,9 +172,6 @@ class PotWalls {
     // Fins: boxes in each fin's own frame (u radial, s tangential, z axial), reaching into the
     // shell so that only their inner face, sides, edges and corners can be touched.
     if constexpr (HasFins) {
-      const double rho2 = c.x() * c.x() + c.y() * c.y();
-      const double reach = R - pot_.fins.height - r;
-      const bool near_fins = reach <= 0.0 || rho2 > reach * reach;
       const double hw = 0.5 * pot_.fins.width;
       const double fin_end = pot_.periodic ? 1e9 : half_length;  // a periodic slice's fins never end
       const Vec3 lo(R - pot_.fins.height, -hw, -fin_end), hi(R + pot_.fins.width, hw, fin_end);
@@ -182,7 +181,7 @@ class PotWalls {
         const double u = cs * c.x() + sn * c.y(), s = -sn * c.x() + cs * c.y();
         // Beyond r of the fin's inner face or of its sides box_contact finds nothing either.
         const bool beside = u > lo.x() - r && std::abs(s) < hw + r;
-        if (near_fins && beside && dem::box_contact(Vec3(u, s, c.z()), r, lo, hi, sc)) {
+        if (beside && dem::box_contact(Vec3(u, s, c.z()), r, lo, hi, sc)) {
           // Back to the pot frame: rotate by the fin angle.
           const Vec3 n(cs * sc.normal.x() - sn * sc.normal.y(), sn * sc.normal.x() + cs * sc.normal.y(), sc.normal.z());
           const Vec3 q(cs * sc.point.x() - sn * sc.point.y(), sn * sc.point.x() + cs * sc.point.y(), sc.point.z());
@@ -201,14 +200,12 @@ class PotWalls {
   dem::WallHistory history_;
   std::vector<double> fin_cos_, fin_sin_;
   std::vector<PowerTally> power_;
-  // Per thread: the balls of its range that may touch the pot, with their centres in the pot frame.
+  // Per thread: which balls of its range may touch the pot.
   struct NearBalls {
-    std::vector<double> x, y, z;
     std::vector<std::uint8_t> flag;
     std::vector<std::uint32_t> index;  // of the flagged balls, relative to the range's start
     void resize(std::size_t n) {
       if (flag.size() >= n) return;
-      for (auto* v : {&x, &y, &z}) v->resize(n);
       flag.resize(n);
       index.resize(n);
     }
