@@ -6,7 +6,8 @@
 //   2. forces  (this file): each pair's separation again, its velocities, radii and masses into
 //              lanes (scalar loads), then, vectorised, its normal, overlap, relative velocity, m*
 //              and R*, and the law;
-//   3. scatter (scalar): springs back to the list, onsets to the sink, forces to the accumulators.
+//   3. scatter (scalar): springs back to the list, onsets to the sink, forces to the force arrays
+//              (or the thread's halo).
 // The engine flushes the batch (passes 2 and 3) whenever it is full, so it stays in cache.
 #include <algorithm>
 #include <cmath>

@@ -242,7 +242,7 @@ class Engine {
   }
 
   // Stages 3 and 4 (and with `drift`, stage 1 of the next step), in one parallel region: every
-  // accumulator is complete at the barrier.
+  // halo is complete at the barrier.
   void evaluate_forces(bool kick, bool drift) {
     const double t0 = omp_get_wtime();
     boundary_.begin_force_evaluation(time_);

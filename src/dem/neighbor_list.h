@@ -54,7 +54,7 @@ class NeighborList {
   std::size_t pair_count() const { return partner.size(); }
 
   // Particle range [range_begin(t), range_end(t)) handled by thread t, and the highest
-  // partner index + 1 its pairs touch (the span of its force accumulator).
+  // partner index + 1 its pairs touch (the end of its halo, see engine.h).
   std::size_t range_begin(int t) const { return range_[t]; }
   std::size_t range_end(int t) const { return range_[t + 1]; }
   std::size_t touch_end(int t) const { return touch_end_[t]; }
