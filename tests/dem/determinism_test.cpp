@@ -59,11 +59,12 @@ TEST(Determinism, OneAndTwoThreadsGiveTheSameBed) {
   EXPECT_LT(a.mean_height, 0.06) << "the bed must have settled";
 }
 
-// Each thread's pairs reach beyond its range into a halo, added to the balls' forces after the
+// Not named Determinism.*: CI's sanitizer stage leaves those out as heavy, and this one (20 s
+// there) checks the halo indexing. Each thread's pairs reach beyond its range into a halo, added to the balls' forces after the
 // pair stage. With 7 threads on 500 balls a range (~70 balls) is thinner than a cell layer, so
 // halos span several ranges. The forces on every ball must equal the one-thread forces up to
 // the rounding of a different summation order.
-TEST(Determinism, AnyThreadCountGivesTheSameForces) {
+TEST(ThreadRanges, AnyThreadCountGivesTheSameForces) {
   Particles packed = testing::random_bed(500, box, 21);
   run_bed(packed, 1, 75000);  // 0.3 s: fallen into a bed, most balls touching
   std::vector<std::array<double, 6>> reference;  // force and torque in caller-id order, 1 thread
