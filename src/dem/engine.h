@@ -135,11 +135,8 @@ class Engine {
   }
 
  private:
-  // Forces and torques on balls [first, first + size) beyond a thread's range.
-  struct Halo {
-    std::size_t first = 0;
-    std::vector<double> fx, fy, fz, tx, ty, tz;
-  };
+  // Forces and torques on balls [range_end(t), touch_end(t)), beyond thread t's range.
+  struct Halo { std::vector<double> fx, fy, fz, tx, ty, tz; };
   struct ForceView { double *fx, *fy, *fz, *tx, *ty, *tz; };
   struct alignas(64) Tally {  // per thread, on its own cache line
     double dissipated = 0.0;    // by ball-ball contacts [J]
@@ -176,8 +173,7 @@ class Engine {
     }
     for (int t = 0; t < settings_.threads; ++t) {
       Halo& h = halo_[t];
-      h.first = list_.range_end(t);
-      for (auto* v : {&h.fx, &h.fy, &h.fz, &h.tx, &h.ty, &h.tz}) v->resize(list_.touch_end(t) - h.first);
+      for (auto* v : {&h.fx, &h.fy, &h.fz, &h.tx, &h.ty, &h.tz}) v->resize(list_.touch_end(t) - list_.range_end(t));
     }
   }
 
@@ -319,7 +315,7 @@ class Engine {
     const ForceView own{p_.fx.data(), p_.fy.data(), p_.fz.data(), p_.tx.data(), p_.ty.data(), p_.tz.data()};
     Halo& hl = halo_[t];
     const ForceView target[2] = {own, {hl.fx.data(), hl.fy.data(), hl.fz.data(), hl.tx.data(), hl.ty.data(), hl.tz.data()}};
-    const std::size_t halo_first = hl.first;
+    const std::size_t halo_first = list_.range_end(t);
     const LawLanes& f = b.law;
     for (std::size_t h = 0; h < b.size; ++h) {
       const std::uint32_t k = b.pair[h], i = b.ball_i[h], j = b.ball_j[h];
@@ -369,9 +365,9 @@ class Engine {
     const std::size_t lo = list_.range_begin(t), hi = list_.range_end(t);
     for (int s = 0; s < t; ++s) {  // fixed order
       const Halo& h = halo_[s];
-      const std::size_t end = std::min(hi, h.first + h.fx.size());
+      const std::size_t end = std::min(hi, list_.touch_end(s));
       if (end <= lo) continue;
-      const std::size_t shift = lo - h.first;  // a halo starts at its thread's range end <= lo
+      const std::size_t shift = lo - list_.range_end(s);  // a halo starts at its thread's range end <= lo
       const double *__restrict ax = h.fx.data() + shift, *__restrict ay = h.fy.data() + shift, *__restrict az = h.fz.data() + shift;
       const double *__restrict bx = h.tx.data() + shift, *__restrict by = h.ty.data() + shift, *__restrict bz = h.tz.data() + shift;
       double *__restrict ox = p_.fx.data() + lo, *__restrict oy = p_.fy.data() + lo, *__restrict oz = p_.fz.data() + lo;
