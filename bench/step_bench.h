@@ -2,7 +2,7 @@
 // What the step benchmarks share: the performance issue's reference physics, and what every
 // benchmark reports, measured the same way: the timed loop over `steps` steps per iteration, then
 // particle-steps per second, ns per particle-step, contacts per ball (both
-// ends counted), the neighbour list's pairs per ball (each pair once), ns per ball-ball contact-step, steps per neighbour rebuild, the wall-time share
+// ends counted), the neighbour list's pairs per ball (each pair once) and its candidate pairs, steps per candidates' refresh, ns per ball-ball contact-step, steps per neighbour rebuild, the wall-time share
 // of each stage of the step, and the heap per ball.
 #include <benchmark/benchmark.h>
 #include <malloc.h>
@@ -35,7 +35,7 @@ inline const dem::ContactParams& reference_contact() {
 template <class Step>
 void time_steps(benchmark::State& state, Step& engine, long steps, std::size_t balls, std::size_t bytes) {
   using benchmark::Counter;
-  const long builds0 = engine.neighbours().builds();
+  const long builds0 = engine.neighbours().builds(), refreshes0 = engine.candidate_refreshes();
   const dem::StageTimes t0 = engine.stage_times();
   for (auto _ : state) engine.run(steps);
   const dem::StageTimes t1 = engine.stage_times();
@@ -49,6 +49,9 @@ void time_steps(benchmark::State& state, Step& engine, long steps, std::size_t b
   state.counters["list_pairs_per_particle"] = static_cast<double>(engine.neighbours().pair_count()) / n;
   state.counters["ns_per_contact"] =
       Counter(1e-9 * contacts * static_cast<double>(steps), Counter::kIsIterationInvariantRate | Counter::kInvert);
+  state.counters["candidates_per_particle"] = static_cast<double>(engine.candidate_pairs()) / n;
+  state.counters["steps_per_refresh"] = static_cast<double>(steps * static_cast<long>(state.iterations())) /
+                                        std::max(1.0, static_cast<double>(engine.candidate_refreshes() - refreshes0));
   state.counters["steps_per_rebuild"] = static_cast<double>(steps * static_cast<long>(state.iterations())) /
                                         std::max(1.0, static_cast<double>(engine.neighbours().builds() - builds0));
   const double total = t1.total() - t0.total();

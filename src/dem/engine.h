@@ -5,11 +5,18 @@
 //   1. kick-drift   v += dt/2 a, omega += dt/2 alpha, x += dt v   (velocity Verlet, first half;
 //                   after the first step of a run() call, fused into stage 4 of the step before)
 //   2. neighbours   rebuild the Verlet list when a ball moved more than skin/2
-//   3. pair forces  ball-ball contacts over the half list, each thread's into the force arrays of
-//                   its own balls (seeded with gravity) and into a small halo accumulator for the
-//                   balls beyond its range that its pairs reach
+//   3. pair forces  ball-ball contacts over the candidate pairs, each thread's into the force
+//                   arrays of its own balls (seeded with gravity) and into a small halo
+//                   accumulator for the balls beyond its range that its pairs reach
 //   4. finish       add the lower threads' halos in thread order and the boundary forces, and kick
 //                   v += dt/2 a, omega += dt/2 alpha               (velocity Verlet, second half)
+//
+// The candidate pairs are the list's pairs within contact_skin of touching, refreshed from the whole
+// list (in the same pass as that step's pair forces) whenever the balls may have closed by
+// contact_skin since the last refresh: twice the sum over the steps of the fastest ball's drift.
+// A pair outside them cannot touch, and touching pairs are always inside, so the contacts, their
+// order and every sum are those of a pass over the whole list; most steps just look at about a
+// third of the pairs.
 //
 // Velocity Verlet is second order and symplectic for the springs, so energy does not drift in
 // long runs. The dashpots and the slider see the half-step velocity, as in LAMMPS and LIGGGHTS.
@@ -30,6 +37,7 @@
 #include <array>
 #include <cmath>
 #include <stdexcept>
+#include <utility>
 #include <vector>
 
 #include "dem/contact_batch.h"
@@ -45,6 +53,7 @@ struct EngineSettings {
   double time_step = 1e-5;              // [s]
   Vec3 gravity = Vec3(0.0, -9.81, 0.0);  // [m/s^2]
   double skin = 0.0;                    // neighbour-list skin [m]; 0 = 0.4 x largest radius (bench/mill_bench)
+  double contact_skin = 0.0;            // candidate pairs' margin [m]; 0 = skin / 6 (bench/mill_bench)
   int threads = 1;                      // logical threads (fixes the summation order)
   // > 0: z is periodic over [periodic_z_lower, periodic_z_lower + periodic_z) [m] (see
   // NeighborList); the boundary must then be uniform along z.
@@ -66,7 +75,7 @@ class Engine {
          Sink& sink)
       : settings_(checked(settings, particles)), ball_ball_(ball_ball), p_(particles), boundary_(boundary),
         sink_(sink), list_(settings_.skin, settings_.threads), halo_(settings_.threads),
-        batches_(settings_.threads), clamps_(settings_.threads, 0), max_overlap_(settings_.threads, 0.0),
+        candidates_(settings_.threads), batches_(settings_.threads), clamps_(settings_.threads, 0), max_overlap_(settings_.threads, 0.0),
         tallies_(settings_.threads),
         time_(settings_.start_time) {
     if (settings_.periodic_z > 0.0) list_.set_periodic_z(settings_.periodic_z, settings_.periodic_z_lower);
@@ -87,6 +96,7 @@ class Engine {
     advance_clock();
     kick_drift();
     double moved = worst_displacement();
+    refresh_candidates_ = true;  // positions may have been set between calls
     times_.integrate += omp_get_wtime() - t0;
     for (long s = 0; s < steps; ++s) {
       const double t1 = omp_get_wtime();
@@ -97,6 +107,7 @@ class Engine {
       if (more) {
         advance_clock();
         moved = worst_displacement();
+        track_travel();
       }
     }
   }
@@ -127,6 +138,13 @@ class Engine {
     for (auto& t : tallies_) { v = std::max(v, t.max_speed2); t.max_speed2 = 0.0; }
     return std::sqrt(v) * settings_.time_step / p_.min_radius();
   }
+  // Candidate pairs at the last refresh, and the refreshes so far.
+  std::size_t candidate_pairs() const {
+    std::size_t c = 0;
+    for (const auto& k : candidates_) c += k.count;
+    return c;
+  }
+  long candidate_refreshes() const { return refreshes_; }
   // Contacts (touching pairs) in the current list.
   std::size_t touching_pairs() const {
     std::size_t c = 0;
@@ -135,12 +153,18 @@ class Engine {
   }
 
  private:
+  // Per thread: list indices of its candidate pairs (in list order), valid up to `count`.
+  struct Candidates {
+    std::vector<std::uint32_t> pairs;
+    std::size_t count = 0;
+  };
   // Forces and torques on balls [range_end(t), touch_end(t)), beyond thread t's range.
   struct Halo { std::vector<double> fx, fy, fz, tx, ty, tz; };
   struct ForceView { double *fx, *fy, *fz, *tx, *ty, *tz; };
   struct alignas(64) Tally {  // per thread, on its own cache line
     double dissipated = 0.0;    // by ball-ball contacts [J]
     double max_speed2 = 0.0;    // [m^2/s^2]
+    double step_speed2 = 0.0;   // in the last drift [m^2/s^2]
     double displacement = 0.0;  // largest in the thread's range since the last build [m]
     std::uint32_t max_overlap_ball = 0;  // caller id
   };
@@ -153,6 +177,9 @@ class Engine {
     if (!std::isfinite(s.start_time)) throw std::invalid_argument("start time must be finite, in s");
     if (p.size() == 0) throw std::invalid_argument("a simulation needs at least one particle");
     if (s.skin == 0.0) s.skin = 0.4 * p.max_radius();
+    if (!(s.contact_skin >= 0.0) || !std::isfinite(s.contact_skin))
+      throw std::invalid_argument("contact skin must be >= 0 and finite, in m");
+    if (s.contact_skin == 0.0) s.contact_skin = s.skin / 6.0;
     return s;
   }
 
@@ -175,6 +202,17 @@ class Engine {
       Halo& h = halo_[t];
       for (auto* v : {&h.fx, &h.fy, &h.fz, &h.tx, &h.ty, &h.tz}) v->resize(list_.touch_end(t) - list_.range_end(t));
     }
+    refresh_candidates_ = true;  // they hold list indices
+  }
+
+  // After a drift: two balls have closed by at most twice the fastest ball's travel since the
+  // candidates' refresh; refresh them before that could reach contact_skin. The margin of 1 %
+  // covers the rounding of the positions by far. A NaN speed refreshes too (and fails the step).
+  void track_travel() {
+    double v2 = 0.0;
+    for (int t = 0; t < settings_.threads; ++t) v2 = std::max(v2, tallies_[t].step_speed2);
+    travel_ += settings_.time_step * std::sqrt(v2);
+    if (!(2.0 * travel_ < 0.99 * settings_.contact_skin)) refresh_candidates_ = true;
   }
 
   void advance_clock() {
@@ -212,7 +250,7 @@ class Engine {
     double *__restrict x = p_.x.data(), *__restrict y = p_.y.data(), *__restrict z = p_.z.data();
     const double *__restrict x0 = list_.reference_x(), *__restrict y0 = list_.reference_y(),
                  *__restrict z0 = list_.reference_z();
-    double v2max = tallies_[t].max_speed2, moved2 = 0.0, sum2 = 0.0;  // the sum only to catch a NaN
+    double v2max = 0.0, moved2 = 0.0, sum2 = 0.0;  // the sum only to catch a NaN
 #pragma omp simd reduction(max : v2max, moved2) reduction(+ : sum2)
     for (std::size_t i = lo; i < hi; ++i) {
       x[i] += dt * vx[i]; y[i] += dt * vy[i]; z[i] += dt * vz[i];
@@ -221,7 +259,8 @@ class Engine {
       moved2 = std::max(moved2, d2);
       sum2 += d2;
     }
-    tallies_[t].max_speed2 = v2max;
+    tallies_[t].step_speed2 = v2max;
+    tallies_[t].max_speed2 = std::max(tallies_[t].max_speed2, v2max);
     tallies_[t].displacement = std::isfinite(sum2) ? std::sqrt(moved2) : NAN;
   }
 
@@ -259,6 +298,11 @@ class Engine {
     }
     times_.pair_forces += t1 - t0;
     times_.finish += omp_get_wtime() - t1;
+    if (refresh_candidates_) {
+      refresh_candidates_ = false;
+      travel_ = 0.0;
+      ++refreshes_;
+    }
     for (int t = 0; t < T; ++t)
       if (escaped_[t] != no_particle) fail_escaped(escaped_[t]);
   }
@@ -279,20 +323,45 @@ class Engine {
     const double* __restrict shift_z = list_.shift_z.data();
     std::uint8_t* __restrict touching = list_.touching.data();
     batch.size = 0;
-    // One flat loop over the thread's pairs: a loop per ball would mispredict its exit every ball
-    // (about three pairs each).
-    for (std::uint32_t k = list_.begin(lo); k < list_.begin(hi); ++k) {
+    // i's centre minus j's, squared, and r_i + r_j, for list pair k.
+    const auto gap = [&](std::uint32_t k) {
       const std::uint32_t i = owner[k], j = partner[k];
       const Plain3 d = pair_separation<Periodic>(x, y, z, shift_z, i, j, k);
-      const double rsum = radius[i] + radius[j], dist2 = dot(d, d);
+      return std::pair{dot(d, d), radius[i] + radius[j]};
+    };
+    // Pass 1 for pair k: kept when touching; a pair that has come apart loses its spring (integer
+    // arithmetic, so that the only branch is on the rare end of a contact).
+    const auto filter = [&](std::uint32_t k, double dist2, double rsum) {
       const bool apart = dist2 >= rsum * rsum;  // false for a NaN: it counts as touching, to surface it
-      // Integer arithmetic, so that the only branch is on the rare end of a contact.
       if (touching[k] & static_cast<std::uint8_t>(apart)) {
         touching[k] = 0;
         list_.spring_x[k] = list_.spring_y[k] = list_.spring_z[k] = 0.0;
       }
       batch.offer(k, !apart);
       if (batch.full()) flush_pairs<Periodic>(t, tally);
+    };
+    // Flat loops over the thread's pairs: a loop per ball would mispredict its exit every ball
+    // (about three pairs each).
+    Candidates& cand = candidates_[t];
+    const std::uint32_t first = list_.begin(lo), last = list_.begin(hi);
+    if (refresh_candidates_) {  // the whole list, keeping the pairs within contact_skin of touching
+      if (cand.pairs.size() < last - first) cand.pairs.resize(last - first);
+      std::uint32_t* __restrict kept = cand.pairs.data();
+      const double reach = settings_.contact_skin;
+      std::size_t count = 0;
+      for (std::uint32_t k = first; k < last; ++k) {
+        const auto [dist2, rsum] = gap(k);
+        kept[count] = k;
+        count += !(dist2 >= (rsum + reach) * (rsum + reach));  // a NaN is kept
+        filter(k, dist2, rsum);
+      }
+      cand.count = count;
+    } else {
+      const std::uint32_t* __restrict kept = cand.pairs.data();
+      for (std::size_t m = 0; m < cand.count; ++m) {
+        const auto [dist2, rsum] = gap(kept[m]);
+        filter(kept[m], dist2, rsum);
+      }
     }
     flush_pairs<Periodic>(t, tally);
     clamps_[t] += tally.clamps;
@@ -406,6 +475,10 @@ class Engine {
   Sink& sink_;
   NeighborList list_;
   std::vector<Halo> halo_;
+  std::vector<Candidates> candidates_;
+  bool refresh_candidates_ = true;
+  double travel_ = 0.0;  // the fastest ball's drift summed since the candidates' refresh [m]
+  long refreshes_ = 0;
   std::vector<ContactBatch> batches_;
   std::vector<long> clamps_;
   std::vector<double> max_overlap_;

@@ -20,6 +20,11 @@ TEST(InputChecks, RefusesNonPhysicalParticlesAndSteps) {
     s.time_step = dt;
     EXPECT_THROW((Engine<LinearVoigt, PlaneWalls, NullImpactSink>(s, c, p, none, sink)), std::invalid_argument);
   }
+  for (double contact_skin : {-1e-4, static_cast<double>(INFINITY), static_cast<double>(NAN)}) {
+    EngineSettings s;
+    s.contact_skin = contact_skin;
+    EXPECT_THROW((Engine<LinearVoigt, PlaneWalls, NullImpactSink>(s, c, p, none, sink)), std::invalid_argument);
+  }
   Particles empty;
   EXPECT_THROW((Engine<LinearVoigt, PlaneWalls, NullImpactSink>({}, c, empty, none, sink)), std::invalid_argument);
 }
