@@ -1,5 +1,5 @@
 # Benchmarks (Google Benchmark). Run: build/bench/dem_bench --benchmark_repetitions=5
-add_executable(dem_bench dem_bench.cpp)
+add_executable(dem_bench dem_bench.cpp heap_counter.cpp)
 target_link_libraries(dem_bench PRIVATE millopt_dem benchmark::benchmark)
-add_executable(mill_bench mill_bench.cpp)
+add_executable(mill_bench mill_bench.cpp heap_counter.cpp)
 target_link_libraries(mill_bench PRIVATE millopt_mill benchmark::benchmark)

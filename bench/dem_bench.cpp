@@ -78,6 +78,7 @@ void dense_bed(benchmark::State& state) {
   const int threads = static_cast<int>(state.range(1));
   Bed& bed = settled_bed<Law>(static_cast<int>(state.range(0)));
   const std::size_t before = heap_in_use();
+  millopt::bench::reset_heap_peak();
   NullImpactSink sink;
   EngineSettings s;
   s.time_step = time_step;
@@ -85,8 +86,7 @@ void dense_bed(benchmark::State& state) {
   s.start_time = bed.time;
   Engine<Law, PlaneWalls, NullImpactSink> engine(s, bed_contact(), bed.particles, *bed.walls, sink);
   engine.run(200);  // rebuild the list and the contacts' springs
-  const std::size_t engine_bytes = heap_in_use() - before;
-  time_steps(state, engine, 2000, bed.particles.size(), bed.bytes + engine_bytes);
+  time_steps(state, engine, 2000, bed.particles.size(), bed.bytes, before);
   bed.time = engine.time();
 }
 
@@ -98,6 +98,7 @@ void dense_bed(benchmark::State& state) {
 void box_scaling(benchmark::State& state) {
   const int per_side = static_cast<int>(state.range(0)), threads = static_cast<int>(state.range(1));
   const std::size_t before = heap_in_use();
+  millopt::bench::reset_heap_peak();
   Particles p;
   std::mt19937 rng(2);
   std::uniform_real_distribution<double> speed(-0.05, 0.05);
@@ -123,7 +124,7 @@ void box_scaling(benchmark::State& state) {
   Engine<HertzMindlin, PlaneWalls, NullImpactSink> engine(s, c, p, boundary, sink);
   engine.run(300);
   const long steps = std::max(20L, static_cast<long>(2e6 / static_cast<double>(p.size())));
-  time_steps(state, engine, steps, p.size(), heap_in_use() - before);
+  time_steps(state, engine, steps, p.size(), 0, before);
 }
 
 }  // namespace

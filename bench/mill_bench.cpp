@@ -14,8 +14,8 @@
 //   build/bench/mill_bench --benchmark_filter='60L|300L' --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 //   build/bench/mill_bench --benchmark_filter=scaling --benchmark_repetitions=3 --benchmark_report_aggregates_only=true
 //
-// Counters: see step_bench.h; bytes_per_ball counts the particles, the walls' history and the
-// engine with its neighbour list.
+// Counters: see step_bench.h; bytes_per_ball and peak_bytes_per_ball count the particles, the
+// walls' history and the engine with its neighbour list.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -153,12 +153,12 @@ template <bool Fins, bool Rocking>
 void run_scene(benchmark::State& state, Scene<Fins, Rocking>& sc) {
   const int threads = static_cast<int>(state.range(0));
   const std::size_t before = heap_in_use();
+  bench::reset_heap_peak();
   typename Scene<Fins, Rocking>::Step engine(sc.settings(threads), reference_contact(),
                                              sc.particles, *sc.walls, sc.ledger);
   engine.run(200);  // rebuild the list and the contacts' springs
-  const std::size_t engine_bytes = heap_in_use() - before;
   const long steps = std::max(50L, static_cast<long>(3e6 / static_cast<double>(sc.particles.size())));
-  time_steps(state, engine, steps, sc.particles.size(), sc.bytes + engine_bytes);
+  time_steps(state, engine, steps, sc.particles.size(), sc.bytes, before);
   sc.time = engine.time();
 }
 

@@ -3,23 +3,17 @@
 // benchmark reports, measured the same way: the timed loop over `steps` steps per iteration, then
 // particle-steps per second, ns per particle-step, contacts per ball (both
 // ends counted), the neighbour list's pairs per ball (each pair once) and its candidate pairs, steps per candidates' refresh, ns per ball-ball contact-step, steps per neighbour rebuild, the wall-time share
-// of each stage of the step, and the heap per ball.
+// of each stage of the step, and the heap per ball, held and at its peak.
 #include <benchmark/benchmark.h>
-#include <malloc.h>
 
 #include <algorithm>
 #include <cstddef>
 
 #include "dem/contact_params.h"
 #include "dem/engine.h"
+#include "heap_counter.h"
 
 namespace millopt::bench {
-
-// Heap in use [bytes], small blocks and mmapped large ones.
-inline std::size_t heap_in_use() {
-  const struct mallinfo2 m = mallinfo2();
-  return m.uordblks + m.hblkhd;
-}
 
 // Table 1 materials for balls and wall, Hertz-Mindlin damped for e = 0.2, mu = 0.8.
 // Computed once: the restitution inversion is most of a cached scene's untimed cost per run.
@@ -31,9 +25,13 @@ inline const dem::ContactParams& reference_contact() {
   return params;
 }
 
-// `bytes`: the heap the scene and the engine hold [bytes].
+// `scene_bytes`: the heap the scene holds [bytes], apart from what was allocated since
+// `heap_before`, the heap in use when the engine was about to be built (and reset_heap_peak()
+// was called). Reports what scene and engine hold after the timed steps and the most they held
+// at any moment since the engine was built (a rebuild holds the old list beside the new one).
 template <class Step>
-void time_steps(benchmark::State& state, Step& engine, long steps, std::size_t balls, std::size_t bytes) {
+void time_steps(benchmark::State& state, Step& engine, long steps, std::size_t balls, std::size_t scene_bytes,
+                std::size_t heap_before) {
   using benchmark::Counter;
   const long builds0 = engine.neighbours().builds(), refreshes0 = engine.candidate_refreshes();
   const dem::StageTimes t0 = engine.stage_times();
@@ -59,7 +57,8 @@ void time_steps(benchmark::State& state, Step& engine, long steps, std::size_t b
   state.counters["share_neighbours"] = (t1.neighbours - t0.neighbours) / total;
   state.counters["share_pairs"] = (t1.pair_forces - t0.pair_forces) / total;
   state.counters["share_walls_finish"] = (t1.finish - t0.finish) / total;
-  state.counters["bytes_per_ball"] = static_cast<double>(bytes) / n;
+  state.counters["bytes_per_ball"] = static_cast<double>(scene_bytes + heap_in_use() - heap_before) / n;
+  state.counters["peak_bytes_per_ball"] = static_cast<double>(scene_bytes + heap_peak() - heap_before) / n;
 }
 
 }  // namespace millopt::bench
