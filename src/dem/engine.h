@@ -15,8 +15,8 @@
 // list (in the same pass as that step's pair forces) whenever the balls may have closed by
 // contact_skin since the last refresh: twice the sum over the steps of the fastest ball's drift.
 // A pair outside them cannot touch, and touching pairs are always inside, so the contacts, their
-// order and every sum are those of a pass over the whole list; most steps just look at about a
-// third of the pairs.
+// order and every sum are those of a pass over the whole list; most steps look at about half of
+// the pairs (1.5 of 2.7 a ball in the 60 L reference).
 //
 // Velocity Verlet is second order and symplectic for the springs, so energy does not drift in
 // long runs. The dashpots and the slider see the half-step velocity, as in LAMMPS and LIGGGHTS.
