@@ -1,9 +1,10 @@
 #pragma once
 // What the step benchmarks share: the performance issue's reference physics, and what every
 // benchmark reports, measured the same way: the timed loop over `steps` steps per iteration, then
-// particle-steps per second, ns per particle-step, contacts per ball (both
-// ends counted), the neighbour list's pairs per ball (each pair once) and its candidate pairs, steps per candidates' refresh, ns per ball-ball contact-step, steps per neighbour rebuild, the wall-time share
-// of each stage of the step, and the heap per ball, held and at its peak.
+// particle-steps per second, ns per particle-step, contacts per ball (both ends counted), the
+// neighbour list's pairs and its candidate pairs per ball (each pair once), ns per ball-ball
+// contact-step, steps per neighbour rebuild and per candidates' refresh, the wall-time share of
+// each stage of the step, and the heap per ball, held and at its peak.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -48,10 +49,11 @@ void time_steps(benchmark::State& state, Step& engine, long steps, std::size_t b
   state.counters["ns_per_contact"] =
       Counter(1e-9 * contacts * static_cast<double>(steps), Counter::kIsIterationInvariantRate | Counter::kInvert);
   state.counters["candidates_per_particle"] = static_cast<double>(engine.candidate_pairs()) / n;
-  state.counters["steps_per_refresh"] = static_cast<double>(steps * static_cast<long>(state.iterations())) /
-                                        std::max(1.0, static_cast<double>(engine.candidate_refreshes() - refreshes0));
-  state.counters["steps_per_rebuild"] = static_cast<double>(steps * static_cast<long>(state.iterations())) /
-                                        std::max(1.0, static_cast<double>(engine.neighbours().builds() - builds0));
+  const double stepped = static_cast<double>(steps * static_cast<long>(state.iterations()));
+  state.counters["steps_per_refresh"] =
+      stepped / std::max(1.0, static_cast<double>(engine.candidate_refreshes() - refreshes0));
+  state.counters["steps_per_rebuild"] =
+      stepped / std::max(1.0, static_cast<double>(engine.neighbours().builds() - builds0));
   const double total = t1.total() - t0.total();
   state.counters["share_integrate"] = (t1.integrate - t0.integrate) / total;
   state.counters["share_neighbours"] = (t1.neighbours - t0.neighbours) / total;

@@ -75,8 +75,8 @@ class Engine {
          Sink& sink)
       : settings_(checked(settings, particles)), ball_ball_(ball_ball), p_(particles), boundary_(boundary),
         sink_(sink), list_(settings_.skin, settings_.threads), halo_(settings_.threads),
-        candidates_(settings_.threads), batches_(settings_.threads), clamps_(settings_.threads, 0), max_overlap_(settings_.threads, 0.0),
-        tallies_(settings_.threads),
+        candidates_(settings_.threads), batches_(settings_.threads), clamps_(settings_.threads, 0),
+        max_overlap_(settings_.threads, 0.0), tallies_(settings_.threads),
         time_(settings_.start_time) {
     if (settings_.periodic_z > 0.0) list_.set_periodic_z(settings_.periodic_z, settings_.periodic_z_lower);
   }
@@ -141,7 +141,7 @@ class Engine {
   // Candidate pairs at the last refresh, and the refreshes so far.
   std::size_t candidate_pairs() const {
     std::size_t c = 0;
-    for (const auto& k : candidates_) c += k.count;
+    for (const auto& k : candidates_) c += k.size();
     return c;
   }
   long candidate_refreshes() const { return refreshes_; }
@@ -153,11 +153,6 @@ class Engine {
   }
 
  private:
-  // Per thread: list indices of its candidate pairs (in list order), valid up to `count`.
-  struct Candidates {
-    std::vector<std::uint32_t> pairs;
-    std::size_t count = 0;
-  };
   // Forces and torques on balls [range_end(t), touch_end(t)), beyond thread t's range.
   struct Halo { std::vector<double> fx, fy, fz, tx, ty, tz; };
   struct ForceView { double *fx, *fy, *fz, *tx, *ty, *tz; };
@@ -342,11 +337,11 @@ class Engine {
     };
     // Flat loops over the thread's pairs: a loop per ball would mispredict its exit every ball
     // (about three pairs each).
-    Candidates& cand = candidates_[t];
+    std::vector<std::uint32_t>& cand = candidates_[t];
     const std::uint32_t first = list_.begin(lo), last = list_.begin(hi);
     if (refresh_candidates_) {  // the whole list, keeping the pairs within contact_skin of touching
-      if (cand.pairs.size() < last - first) cand.pairs.resize(last - first);
-      std::uint32_t* __restrict kept = cand.pairs.data();
+      cand.resize(last - first);  // room for all; shrunk to the kept ones below
+      std::uint32_t* __restrict kept = cand.data();
       const double reach = settings_.contact_skin;
       std::size_t count = 0;
       for (std::uint32_t k = first; k < last; ++k) {
@@ -355,10 +350,10 @@ class Engine {
         count += !(dist2 >= (rsum + reach) * (rsum + reach));  // a NaN is kept
         filter(k, dist2, rsum);
       }
-      cand.count = count;
+      cand.resize(count);
     } else {
-      const std::uint32_t* __restrict kept = cand.pairs.data();
-      for (std::size_t m = 0; m < cand.count; ++m) {
+      const std::uint32_t* __restrict kept = cand.data();
+      for (std::size_t m = 0; m < cand.size(); ++m) {
         const auto [dist2, rsum] = gap(kept[m]);
         filter(kept[m], dist2, rsum);
       }
@@ -475,7 +470,7 @@ class Engine {
   Sink& sink_;
   NeighborList list_;
   std::vector<Halo> halo_;
-  std::vector<Candidates> candidates_;
+  std::vector<std::vector<std::uint32_t>> candidates_;  // per thread: its candidates' list indices, in list order
   bool refresh_candidates_ = true;
   double travel_ = 0.0;  // the fastest ball's drift summed since the candidates' refresh [m]
   long refreshes_ = 0;
