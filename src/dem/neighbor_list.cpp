@@ -97,33 +97,57 @@ void NeighborList::sort_into_cells(Particles& p, std::vector<std::uint32_t>& ord
   cell_of_.swap(sorted_cell);
 }
 
+// Lists the pairs of particles [lo, hi) into `b`, and each one's end offset (within b) into
+// `offsets`. The cells of one grid row are contiguous, and so are their particles: the inner loop
+// runs over a plain index range, writes every candidate j and keeps it by advancing the count
+// (no branch on the distance test, which is about as often true as false).
+template <bool Wrap>
+void NeighborList::list_range(const Particles& p, std::size_t lo, std::size_t hi, PairBuffer& b) {
+  const double *__restrict x = p.x.data(), *__restrict y = p.y.data(), *__restrict z = p.z.data();
+  const double* __restrict radius = p.radius.data();
+  const std::uint32_t *__restrict cell_of = cell_of_.data(), *__restrict cell_start = cell_start_.data();
+  std::uint32_t* __restrict offsets = offsets_.data();
+  const int nx = dims_[0], ny = dims_[1], nz = dims_[2];
+  const double skin = skin_, period = period_, half_period = 0.5 * period_;
+  std::size_t count = 0;
+  for (std::size_t i = lo; i < hi; ++i) {
+    const std::uint32_t c = cell_of[i];
+    const int cx = static_cast<int>(c % nx), cy = static_cast<int>((c / nx) % ny), cz = static_cast<int>(c / (nx * ny));
+    // Periodic: the three layers cz-1, cz, cz+1 modulo nz (distinct: nz >= 3).
+    const int z_first = Wrap ? cz - 1 : std::max(0, cz - 1), z_last = Wrap ? cz + 1 : std::min(nz - 1, cz + 1);
+    const double xi = x[i], yi = y[i], zi = z[i], ri = radius[i];
+    for (int zl = z_first; zl <= z_last; ++zl)
+      for (int row_y = std::max(0, cy - 1); row_y <= std::min(ny - 1, cy + 1); ++row_y) {
+        const int cell_z = Wrap ? (zl + nz) % nz : zl;
+        const std::size_t row = (static_cast<std::size_t>(cell_z) * ny + row_y) * nx;
+        const std::size_t first = row + std::max(0, cx - 1), last = row + std::min(nx - 1, cx + 1);
+        const std::uint32_t j_begin = std::max<std::uint32_t>(cell_start[first], static_cast<std::uint32_t>(i + 1));
+        const std::uint32_t j_end = cell_start[last + 1];
+        if (j_begin >= j_end) continue;
+        if (b.partner.size() < count + (j_end - j_begin)) {
+          b.partner.resize(2 * (count + (j_end - j_begin)));
+          if (Wrap) b.shift.resize(b.partner.size());
+        }
+        std::uint32_t* __restrict out = b.partner.data();
+        double* __restrict out_shift = b.shift.data();
+        for (std::uint32_t j = j_begin; j < j_end; ++j) {
+          const double dx = xi - x[j], dy = yi - y[j], dz_raw = zi - z[j];
+          const double shift = !Wrap ? 0.0 : dz_raw > half_period ? -period : dz_raw < -half_period ? period : 0.0;
+          const double dz = dz_raw + shift, cut = ri + radius[j] + skin;
+          out[count] = j;
+          if (Wrap) out_shift[count] = shift;
+          count += dx * dx + dy * dy + dz * dz < cut * cut;
+        }
+      }
+    offsets[i + 1] = static_cast<std::uint32_t>(count);  // within the range, for now
+  }
+  b.partner.resize(count);
+  if (Wrap) b.shift.resize(count);
+}
+
 void NeighborList::list_pairs(const Particles& p) {
   const std::size_t n = p.size();
   const bool wrap = periodic();
-  const double period = period_, half_period = 0.5 * period_;
-  auto visit = [&](std::size_t i, auto&& emit) {
-    const std::uint32_t c = cell_of_[i];
-    const int cx = static_cast<int>(c % dims_[0]);
-    const int cy = static_cast<int>((c / dims_[0]) % dims_[1]);
-    const int cz = static_cast<int>(c / (dims_[0] * dims_[1]));
-    // Periodic: the three layers cz-1, cz, cz+1 modulo dims (distinct: dims >= 3).
-    const int z_first = wrap ? cz - 1 : std::max(0, cz - 1), z_last = wrap ? cz + 1 : std::min(dims_[2] - 1, cz + 1);
-    for (int zl = z_first; zl <= z_last; ++zl)
-      for (int y = std::max(0, cy - 1); y <= std::min(dims_[1] - 1, cy + 1); ++y) {
-        const int z = wrap ? (zl + dims_[2]) % dims_[2] : zl;
-        const std::size_t row = (static_cast<std::size_t>(z) * dims_[1] + y) * dims_[0];
-        const std::size_t first = row + std::max(0, cx - 1), last = row + std::min(dims_[0] - 1, cx + 1);
-        // Cells of one row are contiguous, and so are their particles.
-        for (std::uint32_t j = std::max<std::uint32_t>(cell_start_[first], static_cast<std::uint32_t>(i + 1));
-             j < cell_start_[last + 1]; ++j) {
-          const double dx = p.x[i] - p.x[j], dy = p.y[i] - p.y[j], dz_raw = p.z[i] - p.z[j];
-          const double shift = !wrap ? 0.0 : dz_raw > half_period ? -period : dz_raw < -half_period ? period : 0.0;
-          const double dz = dz_raw + shift;
-          const double cut = p.radius[i] + p.radius[j] + skin_;
-          if (dx * dx + dy * dy + dz * dz < cut * cut) emit(j, shift);
-        }
-      }
-  };
   // One pass: each thread lists the pairs of a contiguous range of particles into its own buffer,
   // and the buffers, in range order, are the list (the same for any thread count).
   offsets_.assign(n + 1, 0);
@@ -133,15 +157,10 @@ void NeighborList::list_pairs(const Particles& p) {
     const auto start = [n, T](std::size_t s) { return n * s / T; };  // of thread s's range
     const std::size_t lo = start(t), hi = start(t + 1);
     PairBuffer& b = buffers_[t];
-    b.partner.clear();
-    b.shift.clear();
-    for (std::size_t i = lo; i < hi; ++i) {
-      visit(i, [&](std::uint32_t j, double shift) {
-        b.partner.push_back(j);
-        if (wrap) b.shift.push_back(shift);
-      });
-      offsets_[i + 1] = static_cast<std::uint32_t>(b.partner.size());  // within the range, for now
-    }
+    b.partner.resize(b.partner.capacity());  // room as large as the last build's, kept between builds
+    b.shift.resize(wrap ? b.partner.size() : 0);
+    if (wrap) list_range<true>(p, lo, hi, b);
+    else list_range<false>(p, lo, hi, b);
 #pragma omp barrier
 #pragma omp single
     {
@@ -184,18 +203,17 @@ void NeighborList::split_ranges(std::size_t n) {
 
 void NeighborList::build(Particles& p, const PermuteCallback& on_permute) {
   const std::size_t n = p.size();
-  // The old list, kept (not copied) to carry the springs of touching pairs over.
+  // The old list, kept (not copied) to carry the springs of touching pairs over; its arrays are
+  // the next build's storage, so that a build allocates nothing once the list has its size.
   const bool carry = offsets_.size() == n + 1;
-  std::vector<std::uint32_t> old_offsets, old_partner;
-  std::vector<double> old_x, old_y, old_z;
-  std::vector<std::uint8_t> old_touching;
-  old_offsets.swap(offsets_);
-  old_partner.swap(partner);
-  old_x.swap(spring_x);
-  old_y.swap(spring_y);
-  old_z.swap(spring_z);
-  old_touching.swap(touching);
-  std::vector<std::uint32_t> order;
+  OldList& old = old_;
+  old.offsets.swap(offsets_);
+  old.partner.swap(partner);
+  old.x.swap(spring_x);
+  old.y.swap(spring_y);
+  old.z.swap(spring_z);
+  old.touching.swap(touching);
+  std::vector<std::uint32_t>& order = order_;
   sort_into_cells(p, order, on_permute);
   list_pairs(p);
   const std::size_t pairs = partner.size();
@@ -204,7 +222,11 @@ void NeighborList::build(Particles& p, const PermuteCallback& on_permute) {
   spring_z.assign(pairs, 0.0);
   touching.assign(pairs, 0);
   if (carry) {
-    std::vector<std::uint32_t> new_index(n);
+    std::vector<std::uint32_t>& new_index = new_index_;
+    new_index.resize(n);
+    const std::vector<std::uint32_t>&old_offsets = old.offsets, &old_partner = old.partner;
+    const std::vector<double>&old_x = old.x, &old_y = old.y, &old_z = old.z;
+    const std::vector<std::uint8_t>& old_touching = old.touching;
 #pragma omp parallel num_threads(threads_)
     {
 #pragma omp for schedule(static)

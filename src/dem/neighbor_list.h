@@ -69,6 +69,9 @@ class NeighborList {
  private:
   void sort_into_cells(Particles& p, std::vector<std::uint32_t>& order, const PermuteCallback& on_permute);
   void list_pairs(const Particles& p);
+  struct PairBuffer;
+  template <bool Wrap>
+  void list_range(const Particles& p, std::size_t lo, std::size_t hi, PairBuffer& b);
   void split_ranges(std::size_t n);
 
   double skin_;
@@ -89,6 +92,14 @@ class NeighborList {
     std::vector<double> shift;
   };
   std::vector<PairBuffer> buffers_;
+  // The list before the last build, and the build's permutation and its inverse (kept for their storage).
+  struct OldList {
+    std::vector<std::uint32_t> offsets, partner;
+    std::vector<double> x, y, z;
+    std::vector<std::uint8_t> touching;
+  };
+  OldList old_;
+  std::vector<std::uint32_t> order_, new_index_;
 };
 
 }  // namespace millopt::dem

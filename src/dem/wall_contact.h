@@ -2,6 +2,7 @@
 // The tangential history of ball-surface contacts. Every boundary (plane walls here, the mill pot
 // in src/mill) keeps one and passes its contacts through surface_batch.h, so ball-wall contacts
 // obey exactly the law that ball-ball contacts do (paper Eq. 1-2, 4).
+#include <algorithm>
 #include <cstdint>
 #include <stdexcept>
 #include <vector>
@@ -22,21 +23,29 @@ struct WallHistory {
     touching.assign(balls * slots, 0);
     contacts.assign(balls, 0);
   }
-  // Follows a particle reordering (new ball k is old ball order[k]).
+  // Follows a particle reordering (new ball k is old ball order[k]). A ball without contacts has
+  // only zero springs (release() clears them), so only the touching balls' slots are read.
   void permute(const std::vector<std::uint32_t>& order) {
-    std::vector<double> s(spring.size());
-    std::vector<std::uint8_t> c(touching.size()), n(contacts.size());
     const std::size_t w = static_cast<std::size_t>(slots_per_ball);
+    scratch_spring_.resize(spring.size());
+    scratch_touching_.resize(touching.size());
+    scratch_contacts_.resize(contacts.size());
+    double* __restrict s = scratch_spring_.data();
+    std::uint8_t *__restrict c = scratch_touching_.data(), *__restrict n = scratch_contacts_.data();
     for (std::size_t k = 0; k < order.size(); ++k) {
-      n[k] = contacts[order[k]];
-      for (std::size_t q = 0; q < w; ++q) {
-        c[k * w + q] = touching[order[k] * w + q];
-        for (int d = 0; d < 3; ++d) s[(k * w + q) * 3 + d] = spring[(order[k] * w + q) * 3 + d];
+      const std::size_t from = order[k];
+      n[k] = contacts[from];
+      if (n[k] == 0) {
+        std::fill_n(c + k * w, w, std::uint8_t{0});
+        std::fill_n(s + k * w * 3, w * 3, 0.0);
+        continue;
       }
+      std::copy_n(touching.begin() + from * w, w, c + k * w);
+      std::copy_n(spring.begin() + from * w * 3, w * 3, s + k * w * 3);
     }
-    spring.swap(s);
-    touching.swap(c);
-    contacts.swap(n);
+    spring.swap(scratch_spring_);
+    touching.swap(scratch_touching_);
+    contacts.swap(scratch_contacts_);
   }
   // Ball `ball` has come into contact with the surface of `slot` (one of its own).
   void touch(std::size_t ball, std::size_t slot) {
@@ -51,6 +60,11 @@ struct WallHistory {
       spring[3 * slot] = spring[3 * slot + 1] = spring[3 * slot + 2] = 0.0;
     }
   }
+
+ private:
+  // The arrays before the last permute, kept so that the next one allocates nothing.
+  std::vector<double> scratch_spring_;
+  std::vector<std::uint8_t> scratch_touching_, scratch_contacts_;
 };
 
 }  // namespace millopt::dem
