@@ -98,7 +98,7 @@ void NeighborList::sort_into_cells(Particles& p, std::vector<std::uint32_t>& ord
 }
 
 // Lists the pairs of particles [lo, hi) into `b`, and each one's end offset (within b) into
-// `offsets`. The cells of one grid row are contiguous, and so are their particles: the inner loop
+// offsets_. The cells of one grid row are contiguous, and so are their particles: the inner loop
 // runs over a plain index range, writes every candidate j and keeps it by advancing the count
 // (no branch on the distance test, which is about as often true as false).
 template <bool Wrap>
@@ -203,17 +203,18 @@ void NeighborList::split_ranges(std::size_t n) {
 
 void NeighborList::build(Particles& p, const PermuteCallback& on_permute) {
   const std::size_t n = p.size();
-  // The old list, kept (not copied) to carry the springs of touching pairs over; its arrays are
-  // the next build's storage, so that a build allocates nothing once the list has its size.
+  // The old list, kept (not copied) to carry the springs of touching pairs over.
   const bool carry = offsets_.size() == n + 1;
-  OldList& old = old_;
-  old.offsets.swap(offsets_);
-  old.partner.swap(partner);
-  old.x.swap(spring_x);
-  old.y.swap(spring_y);
-  old.z.swap(spring_z);
-  old.touching.swap(touching);
-  std::vector<std::uint32_t>& order = order_;
+  std::vector<std::uint32_t> old_offsets, old_partner;
+  std::vector<double> old_x, old_y, old_z;
+  std::vector<std::uint8_t> old_touching;
+  old_offsets.swap(offsets_);
+  old_partner.swap(partner);
+  old_x.swap(spring_x);
+  old_y.swap(spring_y);
+  old_z.swap(spring_z);
+  old_touching.swap(touching);
+  std::vector<std::uint32_t> order;
   sort_into_cells(p, order, on_permute);
   list_pairs(p);
   const std::size_t pairs = partner.size();
@@ -222,11 +223,7 @@ void NeighborList::build(Particles& p, const PermuteCallback& on_permute) {
   spring_z.assign(pairs, 0.0);
   touching.assign(pairs, 0);
   if (carry) {
-    std::vector<std::uint32_t>& new_index = new_index_;
-    new_index.resize(n);
-    const std::vector<std::uint32_t>&old_offsets = old.offsets, &old_partner = old.partner;
-    const std::vector<double>&old_x = old.x, &old_y = old.y, &old_z = old.z;
-    const std::vector<std::uint8_t>& old_touching = old.touching;
+    std::vector<std::uint32_t> new_index(n);
 #pragma omp parallel num_threads(threads_)
     {
 #pragma omp for schedule(static)

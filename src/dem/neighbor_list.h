@@ -92,14 +92,6 @@ class NeighborList {
     std::vector<double> shift;
   };
   std::vector<PairBuffer> buffers_;
-  // The list before the last build, and the build's permutation and its inverse (kept for their storage).
-  struct OldList {
-    std::vector<std::uint32_t> offsets, partner;
-    std::vector<double> x, y, z;
-    std::vector<std::uint8_t> touching;
-  };
-  OldList old_;
-  std::vector<std::uint32_t> order_, new_index_;
 };
 
 }  // namespace millopt::dem

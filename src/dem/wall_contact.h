@@ -24,28 +24,21 @@ struct WallHistory {
     contacts.assign(balls, 0);
   }
   // Follows a particle reordering (new ball k is old ball order[k]). A ball without contacts has
-  // only zero springs (release() clears them), so only the touching balls' slots are read.
+  // only zero springs (release() clears them), so only the touching balls' slots are copied.
   void permute(const std::vector<std::uint32_t>& order) {
     const std::size_t w = static_cast<std::size_t>(slots_per_ball);
-    scratch_spring_.resize(spring.size());
-    scratch_touching_.resize(touching.size());
-    scratch_contacts_.resize(contacts.size());
-    double* __restrict s = scratch_spring_.data();
-    std::uint8_t *__restrict c = scratch_touching_.data(), *__restrict n = scratch_contacts_.data();
+    std::vector<double> s(spring.size());
+    std::vector<std::uint8_t> c(touching.size()), n(contacts.size());
     for (std::size_t k = 0; k < order.size(); ++k) {
       const std::size_t from = order[k];
       n[k] = contacts[from];
-      if (n[k] == 0) {
-        std::fill_n(c + k * w, w, std::uint8_t{0});
-        std::fill_n(s + k * w * 3, w * 3, 0.0);
-        continue;
-      }
-      std::copy_n(touching.begin() + from * w, w, c + k * w);
-      std::copy_n(spring.begin() + from * w * 3, w * 3, s + k * w * 3);
+      if (n[k] == 0) continue;
+      std::copy_n(touching.begin() + from * w, w, c.begin() + k * w);
+      std::copy_n(spring.begin() + from * w * 3, w * 3, s.begin() + k * w * 3);
     }
-    spring.swap(scratch_spring_);
-    touching.swap(scratch_touching_);
-    contacts.swap(scratch_contacts_);
+    spring.swap(s);
+    touching.swap(c);
+    contacts.swap(n);
   }
   // Ball `ball` has come into contact with the surface of `slot` (one of its own).
   void touch(std::size_t ball, std::size_t slot) {
@@ -60,11 +53,6 @@ struct WallHistory {
       spring[3 * slot] = spring[3 * slot + 1] = spring[3 * slot + 2] = 0.0;
     }
   }
-
- private:
-  // The arrays before the last permute, kept so that the next one allocates nothing.
-  std::vector<double> scratch_spring_;
-  std::vector<std::uint8_t> scratch_touching_, scratch_contacts_;
 };
 
 }  // namespace millopt::dem
