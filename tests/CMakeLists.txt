@@ -17,6 +17,7 @@ millopt_add_test(dem_physics_test LABELS physics
   LIBS millopt_dem)
 millopt_add_test(dem_engine_test LABELS engine
   SOURCES dem/contact_params_test.cpp dem/neighbor_list_test.cpp dem/candidate_pairs_test.cpp dem/determinism_test.cpp dem/input_checks_test.cpp
+          dem/uniform_balls_test.cpp
           dem/wall_geometry_test.cpp
   LIBS millopt_dem)
 millopt_add_test(mill_test LABELS mill

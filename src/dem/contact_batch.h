@@ -30,6 +30,19 @@ template <bool Periodic>
   return {x[i] - x[j], y[i] - y[j], dz};
 }
 
+// One radius and one mass for all balls (a monosized charge): the pair stage then takes them from
+// here and loads neither per pair. Converts to false for a mixed charge.
+struct UniformBalls {
+  double radius = 0.0, mass = 0.0;  // [m], [kg]; 0 when the balls differ
+  explicit operator bool() const { return radius > 0.0; }
+  static UniformBalls of(const Particles& p) {
+    const double r = p.radius.empty() ? 0.0 : p.radius[0], m = p.mass.empty() ? 0.0 : p.mass[0];
+    for (std::size_t i = 0; i < p.size(); ++i)
+      if (p.radius[i] != r || p.mass[i] != m) return {};
+    return {r, m};
+  }
+};
+
 struct ContactBatch {
   static constexpr std::size_t capacity = batch_capacity;
 
@@ -52,9 +65,12 @@ struct ContactBatch {
 
   // Pass 2: the pairs' kinematics into the law's lanes (ball-ball: m* and R* of the pair), then the
   // law. Periodic: the pair's image shift along z is added, as in the filter.
-  template <class Law, bool Periodic>
-  void compute_forces(const Particles& p, const NeighborList& list, const ContactParams& params, double dt) {
-    gather<Periodic>(p, list);
+  // Uniform: every ball has `uniform`'s radius and mass.
+  template <class Law, bool Periodic, bool Uniform>
+  void compute_forces(const Particles& p, const NeighborList& list, const ContactParams& params, double dt,
+                      const UniformBalls& uniform) {
+    gather<Periodic, Uniform>(p, list, uniform.radius);
+    const double r_all = uniform.radius, m_all = uniform.mass;
     // Plain pointers: gcc does not vectorise through the arrays of `this`.
     double *__restrict nx = law.nx.data(), *__restrict ny = law.ny.data(), *__restrict nz = law.nz.data();
     double *__restrict lvx = law.vx.data(), *__restrict lvy = law.vy.data(), *__restrict lvz = law.vz.data();
@@ -70,9 +86,9 @@ struct ContactBatch {
       const Plain3 d(nx[h], ny[h], nz[h]);
       const double dist = std::sqrt(dot(d, d)), inv_dist = 1.0 / dist;
       const Plain3 n = inv_dist * d;  // from j towards i
-      const double ri = r_eff[h], rj = in_rj[h], rsum = ri + rj;
+      const double ri = Uniform ? r_all : r_eff[h], rj = Uniform ? r_all : in_rj[h], rsum = ri + rj;
       const Plain3 v_rel = Plain3(lvx[h], lvy[h], lvz[h]) - cross(Plain3(wsx[h], wsy[h], wsz[h]), n);
-      const double mi = m_eff[h], mj = in_mj[h], m = mi * mj / (mi + mj);
+      const double mi = Uniform ? m_all : m_eff[h], mj = Uniform ? m_all : in_mj[h], m = mi * mj / (mi + mj);
       // The filter found dist^2 < rsum^2; should its rounding differ from this square root's, a
       // grazing pair gets 0, not -1 ulp (Hertz takes its square root). A NaN passes through.
       nx[h] = n.x; ny[h] = n.y; nz[h] = n.z; overlap[h] = std::max(rsum - dist, 0.0);
@@ -92,8 +108,8 @@ struct ContactBatch {
 
   // The pairs' balls into the lanes, in scalar loads: on some cores (AMD Zen 4) gather
   // instructions cost more than the arithmetic they feed, so the force pass reads only lanes.
-  template <bool Periodic>
-  [[gnu::optimize("no-tree-vectorize")]] void gather(const Particles& p, const NeighborList& list) {
+  template <bool Periodic, bool Uniform>
+  [[gnu::optimize("no-tree-vectorize")]] void gather(const Particles& p, const NeighborList& list, double r_all) {
     const double *__restrict x = p.x.data(), *__restrict y = p.y.data(), *__restrict z = p.z.data();
     const std::uint32_t *__restrict owner = list.owner.data(), *__restrict partner = list.partner.data();
     const double* __restrict shift_z = list.shift_z.data();
@@ -106,12 +122,14 @@ struct ContactBatch {
       const std::uint32_t k = pair[h], i = owner[k], j = partner[k];
       ball_i[h] = i; ball_j[h] = j;
       const Plain3 d = pair_separation<Periodic>(x, y, z, shift_z, i, j, k);
-      const double ri = radius[i], rj = radius[j];
+      const double ri = Uniform ? r_all : radius[i], rj = Uniform ? r_all : radius[j];
       law.nx[h] = d.x; law.ny[h] = d.y; law.nz[h] = d.z;
       law.vx[h] = vx[i] - vx[j]; law.vy[h] = vy[i] - vy[j]; law.vz[h] = vz[i] - vz[j];
       w_sum_x[h] = ri * wx[i] + rj * wx[j]; w_sum_y[h] = ri * wy[i] + rj * wy[j]; w_sum_z[h] = ri * wz[i] + rj * wz[j];
-      law.r_eff[h] = ri; radius_j[h] = rj;
-      law.m_eff[h] = mass[i]; mass_j[h] = mass[j];
+      if constexpr (!Uniform) {
+        law.r_eff[h] = ri; radius_j[h] = rj;
+        law.m_eff[h] = mass[i]; mass_j[h] = mass[j];
+      }
       law.sx[h] = spx[k]; law.sy[h] = spy[k]; law.sz[h] = spz[k];
     }
   }

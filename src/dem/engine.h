@@ -18,6 +18,10 @@
 // order and every sum are those of a pass over the whole list; most steps look at about half of
 // the pairs (1.5 of 2.7 a ball in the 60 L reference).
 //
+// A monosized charge (every ball of one radius and mass, checked at each run() call) runs a pair
+// stage that takes them as constants instead of loading four per pair; same arithmetic, so the
+// same results bit for bit (tests/dem/uniform_balls_test.cpp).
+//
 // Velocity Verlet is second order and symplectic for the springs, so energy does not drift in
 // long runs. The dashpots and the slider see the half-step velocity, as in LAMMPS and LIGGGHTS.
 // That lag is not what limits accuracy: a contact starts at a random phase within a step, and
@@ -86,6 +90,7 @@ class Engine {
   // are those of a whole step; within a call each ball's second half kick is followed at once
   // by the next step's first half kick and drift (stage 4 then 1, one pass over the balls).
   void run(long steps) {
+    uniform_ = UniformBalls::of(p_);  // the radii and masses may have been set between calls
     if (!initialised_) {
       rebuild();
       evaluate_forces(false, false);
@@ -283,8 +288,8 @@ class Engine {
 #pragma omp parallel num_threads(T)
     {
       for (int t = omp_get_thread_num(); t < T; t += omp_get_num_threads()) {
-        if (periodic) pair_forces<true>(t);
-        else pair_forces<false>(t);
+        if (periodic) uniform_ ? pair_forces<true, true>(t) : pair_forces<true, false>(t);
+        else uniform_ ? pair_forces<false, true>(t) : pair_forces<false, false>(t);
       }
 #pragma omp barrier
 #pragma omp master
@@ -303,8 +308,9 @@ class Engine {
   }
 
   // Periodic: the pair's image shift along z is added (the non-periodic step does not load it).
+  // Uniform: all balls have one radius and mass, which the pair stage then does not load.
   // Pass 1 of the batched pair stage (see contact_batch.h); each full batch is flushed.
-  template <bool Periodic>
+  template <bool Periodic, bool Uniform>
   void pair_forces(int t) {
     const std::size_t lo = list_.range_begin(t), hi = list_.range_end(t);
     set_gravity(lo, hi);
@@ -322,7 +328,7 @@ class Engine {
     const auto gap = [&](std::uint32_t k) {
       const std::uint32_t i = owner[k], j = partner[k];
       const Plain3 d = pair_separation<Periodic>(x, y, z, shift_z, i, j, k);
-      return std::pair{dot(d, d), radius[i] + radius[j]};
+      return std::pair{dot(d, d), Uniform ? uniform_.radius + uniform_.radius : radius[i] + radius[j]};
     };
     // Pass 1 for pair k: kept when touching; a pair that has come apart loses its spring (integer
     // arithmetic, so that the only branch is on the rare end of a contact).
@@ -333,7 +339,7 @@ class Engine {
         list_.spring_x[k] = list_.spring_y[k] = list_.spring_z[k] = 0.0;
       }
       batch.offer(k, !apart);
-      if (batch.full()) flush_pairs<Periodic>(t, tally);
+      if (batch.full()) flush_pairs<Periodic, Uniform>(t, tally);
     };
     // Flat loops over the thread's pairs: a loop per ball would mispredict its exit every ball
     // (about three pairs each).
@@ -358,7 +364,7 @@ class Engine {
         filter(kept[m], dist2, rsum);
       }
     }
-    flush_pairs<Periodic>(t, tally);
+    flush_pairs<Periodic, Uniform>(t, tally);
     clamps_[t] += tally.clamps;
     max_overlap_[t] = tally.worst_overlap;
     tallies_[t].dissipated += tally.dissipated;
@@ -371,10 +377,10 @@ class Engine {
   };
 
   // Passes 2 and 3: the law over the batch, then springs, onsets and forces out, in batch order.
-  template <bool Periodic>
+  template <bool Periodic, bool Uniform>
   void flush_pairs(int t, PairTally& tally) {
     ContactBatch& b = batches_[t];
-    b.template compute_forces<Law, Periodic>(p_, list_, ball_ball_, settings_.time_step);
+    b.template compute_forces<Law, Periodic, Uniform>(p_, list_, ball_ball_, settings_.time_step, uniform_);
     // Ball i is in the thread's range; ball j is too, or in its halo (no branch: a pointer pair).
     const ForceView own{p_.fx.data(), p_.fy.data(), p_.fz.data(), p_.tx.data(), p_.ty.data(), p_.tz.data()};
     Halo& hl = halo_[t];
@@ -388,7 +394,7 @@ class Engine {
         list_.touching[k] = 1;
         sink_.on_impact(t, ContactKind::ball_ball, b.impact_mass[h], b.normal_speed[h], std::sqrt(b.speed2[h]));
       }
-      const double ri = p_.radius[i], rj = p_.radius[j];
+      const double ri = Uniform ? uniform_.radius : p_.radius[i], rj = Uniform ? uniform_.radius : p_.radius[j];
       tally.clamps += f.clamped[h];
       tally.dissipated += f.dissipated[h];
       if (f.overlap[h] > tally.worst_overlap * std::min(ri, rj)) {  // rare: only when the record is beaten
@@ -471,6 +477,7 @@ class Engine {
   NeighborList list_;
   std::vector<Halo> halo_;
   std::vector<std::vector<std::uint32_t>> candidates_;  // per thread: its candidates' list indices, in list order
+  UniformBalls uniform_;
   bool refresh_candidates_ = true;
   double travel_ = 0.0;  // the fastest ball's drift summed since the candidates' refresh [m]
   long refreshes_ = 0;
