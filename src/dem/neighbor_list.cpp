@@ -109,6 +109,8 @@ void NeighborList::list_range(const Particles& p, std::size_t lo, std::size_t hi
   std::uint32_t* __restrict offsets = offsets_.data();
   const int nx = dims_[0], ny = dims_[1], nz = dims_[2];
   const double skin = skin_, period = period_, half_period = 0.5 * period_;
+  b.partner.resize(b.partner.capacity());  // room as large as the last build's, kept between builds
+  if (Wrap) b.shift.resize(b.partner.size());
   std::size_t count = 0;
   for (std::size_t i = lo; i < hi; ++i) {
     const std::uint32_t c = cell_of[i];
@@ -157,8 +159,6 @@ void NeighborList::list_pairs(const Particles& p) {
     const auto start = [n, T](std::size_t s) { return n * s / T; };  // of thread s's range
     const std::size_t lo = start(t), hi = start(t + 1);
     PairBuffer& b = buffers_[t];
-    b.partner.resize(b.partner.capacity());  // room as large as the last build's, kept between builds
-    b.shift.resize(wrap ? b.partner.size() : 0);
     if (wrap) list_range<true>(p, lo, hi, b);
     else list_range<false>(p, lo, hi, b);
 #pragma omp barrier

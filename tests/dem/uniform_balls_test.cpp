@@ -49,21 +49,23 @@ void expect_same_lanes(const ContactBatch& a, const ContactBatch& b, std::size_t
 template <class Law>
 void compare_paths() {
   // A bed squeezed to 93 % of its spacing, so that neighbours overlap by a few percent of a radius,
-  // moving and spinning at random, with random springs: every branch of the law is taken.
+  // moving and spinning at random, with random springs: contacts that stick, slide and clamp.
   Particles p = testing::random_bed(400, 0.15, 11);
   std::mt19937 rng(5);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   for (std::size_t i = 0; i < p.size(); ++i) {
     p.set_position(i, 0.93 * p.position(i));
-    p.set_velocity(i, Vec3(u(rng), u(rng), u(rng)));
+    p.set_velocity(i, 3.0 * Vec3(u(rng), u(rng), u(rng)));
     p.set_angular_velocity(i, 200.0 * Vec3(u(rng), u(rng), u(rng)));
   }
   NeighborList list(0.4 * testing::ball_radius, 1);
   list.build(p, nullptr);
   for (std::size_t k = 0; k < list.pair_count(); ++k) {
-    list.spring_x[k] = 1e-5 * u(rng); list.spring_y[k] = 1e-5 * u(rng); list.spring_z[k] = 1e-5 * u(rng);
+    list.spring_x[k] = 3e-4 * u(rng); list.spring_y[k] = 3e-4 * u(rng); list.spring_z[k] = 3e-4 * u(rng);
   }
-  const ContactParams params = make_contact_params(testing::table1_material(), testing::table1_material(), 0.8, 0.3);
+  const double friction = 0.8;
+  const ContactParams params =
+      make_contact_params(testing::table1_material(), testing::table1_material(), friction, 0.3);
   const UniformBalls uniform = UniformBalls::of(p);
   ASSERT_TRUE(uniform);
 
@@ -78,6 +80,18 @@ void compare_paths() {
   general->compute_forces<Law, false, false>(p, list, params, 1e-6, uniform);
   fast->compute_forces<Law, false, true>(p, list, params, 1e-6, uniform);
   expect_same_lanes(*general, *fast, general->size);
+  // The batch takes the law's clamp and slider, and sticks too: |F_t| = mu F_n when sliding.
+  int clamped = 0, sliding = 0;
+  for (std::size_t h = 0; h < general->size; ++h) {
+    const LawLanes& f = general->law;
+    const Vec3 tangential(f.tx[h], f.ty[h], f.tz[h]);
+    const double normal = (Vec3(f.fx[h], f.fy[h], f.fz[h]) - tangential).norm();
+    clamped += f.clamped[h];
+    sliding += normal > 0.0 && tangential.norm() >= friction * normal * (1.0 - 1e-9);
+  }
+  EXPECT_GT(clamped, 0);
+  EXPECT_GT(sliding, 0);
+  EXPECT_LT(sliding + clamped, static_cast<int>(general->size));
 }
 
 TEST(UniformBalls, SameLanesAsTheGeneralPathHertzMindlin) { compare_paths<HertzMindlin>(); }
