@@ -83,8 +83,9 @@ struct Scene {
     const std::size_t before = heap_in_use();
     balls_expected_ = static_cast<std::uint64_t>(spec.balls);
     const double spin = mill::rpm_to_rad_per_s(0.8 * mill::critical_speed_rpm(spec.pot.diameter));
+    const char* reach = std::getenv("MILLOPT_SCREEN");
     walls = std::make_unique<Walls>(spec.pot, mill::PotMotion(spin, spec.rocking, 0.05), reference_contact(),
-                                    spec.balls, max_threads);
+                                    spec.balls, max_threads, (reach ? std::atof(reach) : mill::screen_reach_radii) * 0.5 * ball_diameter);
     if (!load_charge(key)) {
       for (const auto& x : mill::place_balls(spec.pot, ball_diameter, spec.balls, 1))
         particles.add_sphere(x, ball_diameter / 2, density);

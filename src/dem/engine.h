@@ -44,6 +44,7 @@
 #include <utility>
 #include <vector>
 
+#include "dem/ball_travel.h"
 #include "dem/contact_batch.h"
 #include "dem/contact_law.h"
 #include "dem/impact_sink.h"
@@ -280,7 +281,8 @@ class Engine {
   // halo is complete at the barrier.
   void evaluate_forces(bool kick, bool drift) {
     const double t0 = omp_get_wtime();
-    boundary_.begin_force_evaluation(time_);
+    // travel_ restarts from zero after a refresh of the candidates (below).
+    boundary_.begin_force_evaluation(time_, BallTravel{refresh_candidates_, travel_});
     const int T = settings_.threads;
     const bool periodic = list_.periodic();
     escaped_.assign(T, no_particle);

@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "dem/ball_travel.h"
 #include "dem/particles.h"
 #include "dem/surface_batch.h"
 #include "dem/wall_contact.h"
@@ -23,7 +24,7 @@ class PlaneWalls {
     history_.resize(balls, static_cast<int>(walls_.size()));
   }
 
-  void begin_force_evaluation(double /*time*/) {}
+  void begin_force_evaluation(double /*time*/, const BallTravel& /*travel*/) {}  // tests every ball
   void permute(const std::vector<std::uint32_t>& order) { history_.permute(order); }
   const char* escape_cause() const { return "ball passed through a wall"; }
 

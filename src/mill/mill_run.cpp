@@ -100,7 +100,8 @@ MillResult run_specialised(const MillScene& scene, const SnapshotSink& snapshots
   const Rocking rocking = scene.rocking.value_or(Rocking{});
   // The pot rests while the charge settles; the start time is fixed once settling is done.
   PotMotion resting(spin, rocking, INFINITY);
-  PotWalls<HasFins, HasRocking> walls(scene.pot, resting, ball_wall, p.size(), run.threads);
+  PotWalls<HasFins, HasRocking> walls(scene.pot, resting, ball_wall, p.size(), run.threads,
+                                      screen_reach_radii * 0.5 * scene.balls.diameter);
   ImpactLedger ledger(run.threads, run.impact_speed);
   dem::EngineSettings es;
   es.time_step = dt;

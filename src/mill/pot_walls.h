@@ -3,13 +3,28 @@
 // pot frame (no mesh). Instantiated per scene with or without fins and rocking, so a smooth
 // tumbling pot runs none of the fin or swing arithmetic.
 //
+// Most balls touch nothing. Vectorised passes over a thread's range screen the balls within
+// `screen_reach` of a surface (and those with a contact), and the screen is kept until the balls
+// and the pot may have closed by `screen_reach`: the engine's bound on the balls' travel
+// (dem/ball_travel.h) plus the fastest pot point's speed times the time since. A ball outside the
+// screen can neither touch nor hold a contact, so a kept screen changes no result
+// (tests/mill/pot_walls_test.cpp).
+//
+// At each step a vectorised pass sorts the screened balls. Those on the shell (most of the
+// contacts) get their contact geometry computed in lanes, straight into the law's batch; the few
+// that may touch an end plate or a fin, or have a spring to release, go through the scalar
+// contact code after them. Each ball's forces add up in the order shell, plates, fins.
+//
 // Each ball has fixed history slots: 0 shell, 1 end plate -z, 2 end plate +z, 3.. the fins.
 // Every contact also adds the power the pot delivers to the charge, F_on_ball . v_wall, split into
 // the tumbling part (Omega axis x r) and the swing part (theta' e_x x r), in per-thread tallies.
 #include <algorithm>
 #include <cmath>
+#include <numbers>
+#include <stdexcept>
 #include <vector>
 
+#include "dem/ball_travel.h"
 #include "dem/particles.h"
 #include "dem/surface_batch.h"
 #include "dem/wall_contact.h"
@@ -27,14 +42,20 @@ struct alignas(64) PowerTally {  // per thread, on its own cache line
   double dissipated = 0.0;  // by ball-wall and ball-fin contacts [J]
 };
 
+// The screen's reach for a charge of balls of radius r: screen_reach_radii x r (bench/mill_bench).
+inline constexpr double screen_reach_radii = 0.1;
+
 template <bool HasFins, bool HasRocking>
 class PotWalls {
  public:
   static constexpr int first_fin_slot = 3;
 
+  // screen_reach [m]: see above; 0 screens at every evaluation.
   PotWalls(const PotGeometry& pot, const PotMotion& motion, const dem::ContactParams& ball_wall, std::size_t balls,
-           int threads)
-      : pot_(pot), motion_(motion), params_(ball_wall), power_(threads), near_(threads) {
+           int threads, double screen_reach)
+      : pot_(pot), motion_(motion), params_(ball_wall), screen_reach_(screen_reach), power_(threads), near_(threads) {
+    if (!(screen_reach >= 0.0) || !std::isfinite(screen_reach))
+      throw std::invalid_argument("pot screen reach must be >= 0 and finite, in m");
     history_.resize(balls, first_fin_slot + (HasFins ? pot.fins.count : 0));
     for (int k = 0; k < (HasFins ? pot.fins.count : 0); ++k) {
       fin_cos_.push_back(std::cos(pot.fin_angle(k)));
@@ -42,9 +63,22 @@ class PotWalls {
     }
   }
 
-  void begin_force_evaluation(double time) { pose_ = motion_.template pose<HasRocking>(time); }
+  void begin_force_evaluation(double time, const dem::BallTravel& travel) {
+    pose_ = motion_.template pose<HasRocking>(time);
+    const double balls = travel.reset ? INFINITY : travel.since_reset - screened_travel_;
+    const double walls = wall_speed_bound() * std::abs(time - screened_time_);
+    rescreen_ = !(balls + walls < 0.99 * screen_reach_);  // a NaN rescreens (and fails the step)
+    if (rescreen_) {
+      screened_time_ = time;
+      screened_travel_ = travel.reset ? 0.0 : travel.since_reset;
+    }
+  }
   // Replaces the motion, e.g. to start the pot turning once the charge has settled.
-  void start_motion(const PotMotion& motion) { motion_ = motion; }
+  void start_motion(const PotMotion& motion) {
+    motion_ = motion;
+    rescreen_ = true;
+    screened_time_ = -INFINITY;  // and at the next evaluation
+  }
   void permute(const std::vector<std::uint32_t>& order) { history_.permute(order); }
   const char* escape_cause() const {
     return "ball left the pot (its centre crossed a wall or entered a fin): contact too soft for the impact speed, "
@@ -69,28 +103,112 @@ class PotWalls {
   template <class Law, class Sink>
   void add_forces(std::size_t lo, std::size_t hi, dem::Particles& p, double dt, int thread, Sink& sink,
                   std::size_t& escaped) {
-    // Most balls touch nothing. Vectorised passes flag the balls that may touch the shell, an end
-    // plate or a fin, and those with a contact to release; only they go through the contact code.
-    // The passes write one flag a ball and nothing else (the pot-frame centres are recomputed for
-    // the flagged balls only). Each test is the contact code's own, widened by `margin` so that
-    // rounding cannot hide a contact from it.
     NearBalls& near = near_[thread];
-    near.resize(hi - lo);
-    const Mat3& Q = pose_.orientation;  // pot to world: the centre in the pot frame is Q^T x
-    const double q00 = Q(0, 0), q10 = Q(1, 0), q20 = Q(2, 0), q01 = Q(0, 1), q11 = Q(1, 1), q21 = Q(2, 1);
-    const double q02 = Q(0, 2), q12 = Q(1, 2), q22 = Q(2, 2);
-    const double R = pot_.radius(), margin = 1e-9 * R;
+    const double exact = 1e-9 * pot_.radius();  // only rounding
+    if (rescreen_ || near.lo != lo || near.hi != hi) {
+      near.resize(hi - lo);
+      near.lo = lo;
+      near.hi = hi;
+      flag_near(p, lo, hi - lo, screen_reach_ + exact, near.flag.data());
+      near.screened = 0;
+      for (std::size_t k = 0; k < hi - lo; ++k) {  // compaction without a branch
+        near.index[near.screened] = static_cast<std::uint32_t>(k);
+        near.screened += near.flag[k];
+      }
+    }
+    // Of the screened balls: those on the shell, which a vectorised pass adds, and those that
+    // may touch an end plate or a fin or have a spring to release, which go through the scalar
+    // contact code after them (so each ball's forces add up in the order shell, plates, fins).
+    sort_screened(p, near, exact);
+    const std::uint8_t* __restrict sort = near.flag.data();
+    const std::uint8_t* __restrict contacts = history_.contacts.data() + lo;
+    const std::size_t slots = static_cast<std::size_t>(history_.slots_per_ball);
+    const std::uint8_t* __restrict touching = history_.touching.data() + lo * slots;
+    std::size_t on_shell = 0, beyond = 0;
+    for (std::size_t m = 0; m < near.screened; ++m) {  // without a branch
+      const std::uint32_t k = near.index[m];
+      const unsigned shell = sort[m] & 1u, shell_touching = touching[k * slots];
+      // A spring to release: the shell's, or another surface's.
+      const unsigned release = (contacts[k] != shell_touching) | (shell_touching & ~shell);
+      near.on_shell[on_shell] = k;
+      near.beyond[beyond] = static_cast<std::uint32_t>(m);
+      on_shell += shell;
+      beyond += (sort[m] >> 1) | release;
+    }
+    dem::SurfaceBatch batch;  // on this thread's stack
+    for (std::size_t done = 0; done < on_shell;) {
+      const std::size_t count = std::min(on_shell - done, dem::SurfaceBatch::capacity - batch.law.size);
+      const std::size_t out = add_shell_contacts(lo, near.on_shell.data() + done, count, p, batch);
+      if (out < count && escaped == dem::no_particle) escaped = lo + near.on_shell[done + out];
+      done += count;
+      if (batch.law.size == dem::SurfaceBatch::capacity) flush<Law>(batch, p, dt, thread, sink);
+    }
+    const PotFrame f(pose_.orientation);
+    for (std::size_t b = 0; b < beyond; ++b) {
+      const std::size_t m = near.beyond[b], i = lo + near.index[m];
+      if (!batch.has_room(slots)) flush<Law>(batch, p, dt, thread, sink);
+      const Vec3 c(f.u(p.x[i], p.y[i], p.z[i]), f.v(p.x[i], p.y[i], p.z[i]), f.w(p.x[i], p.y[i], p.z[i]));
+      if (!add_contacts_beyond_shell(i, c, (sort[m] & 1) != 0, p, batch) && escaped == dem::no_particle)
+        escaped = i;
+    }
+    flush<Law>(batch, p, dt, thread, sink);
+  }
+
+ private:
+  // Per thread: which balls of its range [lo, hi) the last screen kept, and how they touch the
+  // pot now (indices relative to lo).
+  struct NearBalls {
+    std::size_t lo = 0, hi = 0, screened = 0;
+    std::vector<std::uint8_t> flag;
+    std::vector<std::uint32_t> index;            // `screened` of them
+    std::vector<std::uint32_t> on_shell, beyond;  // balls; positions in `index`
+    void resize(std::size_t n) {
+      if (flag.size() >= n) return;
+      flag.resize(n);
+      index.resize(n);
+      on_shell.resize(n);
+      beyond.resize(n);
+    }
+  };
+
+  // The pot-frame centre of a ball: Q^T x, spelled out so that every pass computes it alike.
+  struct PotFrame {
+    double q00, q10, q20, q01, q11, q21, q02, q12, q22;
+    explicit PotFrame(const Mat3& Q)
+        : q00(Q(0, 0)), q10(Q(1, 0)), q20(Q(2, 0)), q01(Q(0, 1)), q11(Q(1, 1)), q21(Q(2, 1)), q02(Q(0, 2)),
+          q12(Q(1, 2)), q22(Q(2, 2)) {}
+    double u(double x, double y, double z) const { return q00 * x + q10 * y + q20 * z; }
+    double v(double x, double y, double z) const { return q01 * x + q11 * y + q21 * z; }
+    double w(double x, double y, double z) const { return q02 * x + q12 * y + q22 * z; }
+  };
+
+  // No point of the pot moves faster than this [m/s]: Omega R about the pot axis, plus for a
+  // rocking pot |theta'| at most A 2 pi f times the farthest point's distance from the swing axis.
+  double wall_speed_bound() const {
+    const double R = pot_.radius();
+    double v = std::abs(motion_.spin_rate()) * R;
+    if constexpr (HasRocking) {
+      const Rocking& r = motion_.rocking();
+      v += std::abs(r.amplitude * 2.0 * std::numbers::pi * r.frequency) * std::hypot(R, 0.5 * pot_.length);
+    }
+    return v;
+  }
+
+  // flag[k] = whether ball lo + k (k < n) is within `margin` of touching the shell, an end plate
+  // or a fin, or has a contact to release. Vectorised passes that write one flag a ball and
+  // nothing else; each test is the contact code's own, widened by `margin`.
+  void flag_near(const dem::Particles& p, std::size_t lo, std::size_t n, double margin,
+                 std::uint8_t* __restrict flag) const {
+    const PotFrame f(pose_.orientation);
+    const double R = pot_.radius();
     // A periodic slice has no end plates: no centre is near them.
     const double half_length = pot_.periodic ? INFINITY : 0.5 * pot_.length;
     const double *__restrict x = p.x.data() + lo, *__restrict y = p.y.data() + lo, *__restrict z = p.z.data() + lo;
     const double* __restrict radius = p.radius.data() + lo;
     const std::uint8_t* __restrict contacts = history_.contacts.data() + lo;
-    std::uint8_t* __restrict flag = near.flag.data();
-    const std::size_t n = hi - lo;
 #pragma omp simd
     for (std::size_t k = 0; k < n; ++k) {
-      const double u = q00 * x[k] + q10 * y[k] + q20 * z[k], v = q01 * x[k] + q11 * y[k] + q21 * z[k];
-      const double w = q02 * x[k] + q12 * y[k] + q22 * z[k];
+      const double u = f.u(x[k], y[k], z[k]), v = f.v(x[k], y[k], z[k]), w = f.w(x[k], y[k], z[k]);
       const double clear = R - radius[k] - margin;
       // Bitwise, not short-circuit: no branch in the loop.
       const bool near_wall = (clear <= 0.0) | (u * u + v * v >= clear * clear) |
@@ -98,38 +216,126 @@ class PotWalls {
       flag[k] = static_cast<std::uint8_t>(near_wall | (contacts[k] != 0));
     }
     if constexpr (HasFins) {
-      // A fin is a box from R - height outwards, width wide: a ball can touch it only within r of
-      // its inner face and of its sides (the tests of add_contacts, one pass per fin).
-      const double inner = R - pot_.fins.height, side = 0.5 * pot_.fins.width;
-      for (std::size_t f = 0; f < fin_cos_.size(); ++f) {
-        // The fin's radial (u) and tangential (s) directions in the world frame.
-        const double cs = fin_cos_[f], sn = fin_sin_[f];
-        const double ux = cs * q00 + sn * q01, uy = cs * q10 + sn * q11, uz = cs * q20 + sn * q21;
-        const double sx = cs * q01 - sn * q00, sy = cs * q11 - sn * q10, sz = cs * q21 - sn * q20;
+      for (std::size_t fin = 0; fin < fin_cos_.size(); ++fin) {
+        const FinFrame g(f, fin_cos_[fin], fin_sin_[fin], pot_.fins, R, margin);
 #pragma omp simd
-        for (std::size_t k = 0; k < n; ++k) {
-          const double r = radius[k] + margin, u = ux * x[k] + uy * y[k] + uz * z[k], s = sx * x[k] + sy * y[k] + sz * z[k];
-          flag[k] |= static_cast<std::uint8_t>((u > inner - r) & (std::abs(s) < side + r));
+        for (std::size_t k = 0; k < n; ++k) flag[k] |= static_cast<std::uint8_t>(g.near(x[k], y[k], z[k], radius[k]));
+      }
+    }
+  }
+
+  // A fin is a box from R - height outwards, width wide: a ball can touch it only within r of its
+  // inner face and of its sides (the tests of add_contacts_beyond_shell), here in world
+  // coordinates and widened by `margin`.
+  struct FinFrame {
+    double ux, uy, uz, sx, sy, sz, inner, side;  // the fin's radial (u) and tangential (s) directions
+    FinFrame(const PotFrame& f, double cs, double sn, const Fins& fins, double R, double margin)
+        : ux(cs * f.q00 + sn * f.q01), uy(cs * f.q10 + sn * f.q11), uz(cs * f.q20 + sn * f.q21),
+          sx(cs * f.q01 - sn * f.q00), sy(cs * f.q11 - sn * f.q10), sz(cs * f.q21 - sn * f.q20),
+          inner(R - fins.height - margin), side(0.5 * fins.width + margin) {}
+    bool near(double x, double y, double z, double r) const {
+      const double u = ux * x + uy * y + uz * z, s = sx * x + sy * y + sz * z;
+      return (u > inner - r) & (std::abs(s) < side + r);
+    }
+  };
+
+  // For the screened balls m: bit 0 of flag[m]: ball index[m] touches the shell; bit 1: it may
+  // touch an end plate or a fin. The shell test is cylinder_inside_contact's; the others are
+  // widened by `margin`.
+  void sort_screened(const dem::Particles& p, NearBalls& near, double margin) const {
+    const PotFrame f(pose_.orientation);
+    const double R = pot_.radius();
+    const double half_length = pot_.periodic ? INFINITY : 0.5 * pot_.length;
+    const std::size_t lo = near.lo, n = near.screened;
+    const double *__restrict x = p.x.data() + lo, *__restrict y = p.y.data() + lo, *__restrict z = p.z.data() + lo;
+    const double* __restrict radius = p.radius.data() + lo;
+    const std::uint32_t* __restrict index = near.index.data();
+    std::uint8_t* __restrict flag = near.flag.data();
+#pragma omp simd
+    for (std::size_t m = 0; m < n; ++m) {
+      const std::size_t k = index[m];
+      const double u = f.u(x[k], y[k], z[k]), v = f.v(x[k], y[k], z[k]), w = f.w(x[k], y[k], z[k]);
+      const double reach = R - radius[k], rho2 = u * u + v * v;
+      const bool shell = !((reach > 0.0) & (rho2 <= reach * reach)) & (rho2 != 0.0);
+      const bool plate = std::abs(w) >= half_length - radius[k] - margin;
+      flag[m] = static_cast<std::uint8_t>(shell | (plate << 1));
+    }
+    if constexpr (HasFins) {
+      for (std::size_t fin = 0; fin < fin_cos_.size(); ++fin) {
+        const FinFrame g(f, fin_cos_[fin], fin_sin_[fin], pot_.fins, R, margin);
+#pragma omp simd
+        for (std::size_t m = 0; m < n; ++m) {
+          const std::size_t k = index[m];
+          flag[m] |= static_cast<std::uint8_t>(g.near(x[k], y[k], z[k], radius[k]) << 1);
         }
       }
     }
-    std::uint32_t* __restrict index = near.index.data();
-    std::size_t candidates = 0;
-    for (std::size_t k = 0; k < n; ++k) {  // compaction without a branch
-      index[candidates] = static_cast<std::uint32_t>(k);
-      candidates += flag[k];
-    }
-    const std::size_t slots = static_cast<std::size_t>(history_.slots_per_ball);
-    dem::SurfaceBatch batch;  // on this thread's stack
-    for (std::size_t m = 0; m < candidates; ++m) {
-      const std::size_t k = index[m], i = lo + k;
-      if (!batch.has_room(slots)) flush<Law>(batch, p, dt, thread, sink);
-      if (!add_contacts(i, Q.transpose() * Vec3(x[k], y[k], z[k]), p, batch) && escaped == dem::no_particle) escaped = i;
-    }
-    flush<Law>(batch, p, dt, thread, sink);
   }
 
- private:
+  // The shell contacts of balls lo + ball[j], j < count, which all touch it (sort_screened), into
+  // the batch's next lanes: their kinematics in scalar loads (gathers cost more than they save on
+  // some cores), then the geometry vectorised. Returns the first j whose centre has crossed the
+  // shell, or count.
+  std::size_t add_shell_contacts(std::size_t lo, const std::uint32_t* __restrict ball, std::size_t count,
+                                 const dem::Particles& p, dem::SurfaceBatch& batch) const {
+    const std::size_t first = batch.law.size, slots = static_cast<std::size_t>(history_.slots_per_ball);
+    dem::LawLanes& law = batch.law;
+    alignas(64) dem::Lanes<double> cx, cy, cz, wx, wy, wz;  // centre; ball spin
+    for (std::size_t j = 0; j < count; ++j) {
+      const std::size_t i = lo + ball[j], h = first + j, s = i * slots;
+      batch.ball[h] = static_cast<std::uint32_t>(i);
+      batch.slot[h] = s;
+      batch.kind[h] = ContactKind::ball_wall;
+      cx[j] = p.x[i]; cy[j] = p.y[i]; cz[j] = p.z[i];
+      wx[j] = p.wx[i]; wy[j] = p.wy[i]; wz[j] = p.wz[i];
+      law.vx[h] = p.vx[i]; law.vy[h] = p.vy[i]; law.vz[h] = p.vz[i];
+      law.m_eff[h] = p.mass[i]; law.r_eff[h] = p.radius[i];
+      law.sx[h] = history_.spring[3 * s]; law.sy[h] = history_.spring[3 * s + 1]; law.sz[h] = history_.spring[3 * s + 2];
+    }
+    const PotFrame f(pose_.orientation);
+    const double R = pot_.radius();
+    const Vec3& om = pose_.angular_velocity;
+    const double ox = om.x(), oy = om.y(), oz = om.z();
+    double *__restrict nx = law.nx.data() + first, *__restrict ny = law.ny.data() + first, *__restrict nz = law.nz.data() + first;
+    double *__restrict lvx = law.vx.data() + first, *__restrict lvy = law.vy.data() + first, *__restrict lvz = law.vz.data() + first;
+    double* __restrict overlap = law.overlap.data() + first;
+    const double* __restrict radius = law.r_eff.data() + first;
+    double *__restrict px = batch.px.data() + first, *__restrict py = batch.py.data() + first, *__restrict pz = batch.pz.data() + first;
+    double *__restrict vn = batch.normal_speed.data() + first, *__restrict v2 = batch.speed2.data() + first;
+    alignas(64) dem::Lanes<std::uint8_t> out;
+    std::uint8_t any_out = 0;
+#pragma omp simd reduction(| : any_out)
+    for (std::size_t j = 0; j < count; ++j) {
+      const double u = f.u(cx[j], cy[j], cz[j]), v = f.v(cx[j], cy[j], cz[j]), w = f.w(cx[j], cy[j], cz[j]);
+      const double rho = std::sqrt(u * u + v * v), eu = u / rho, ev = v / rho, r = radius[j];
+      // cylinder_inside_contact in the pot frame: normal -e, point R e at the centre's height;
+      // then into the world frame (Q times the pot-frame vector).
+      const double n_x = -(f.q00 * eu + f.q01 * ev), n_y = -(f.q10 * eu + f.q11 * ev), n_z = -(f.q20 * eu + f.q21 * ev);
+      const double ru = R * eu, rv = R * ev;
+      const double qx = f.q00 * ru + f.q01 * rv + f.q02 * w, qy = f.q10 * ru + f.q11 * rv + f.q12 * w,
+                   qz = f.q20 * ru + f.q21 * rv + f.q22 * w;
+      // Relative velocity at the contact: v - r w x n - (pot spin x point).
+      const double gx = lvx[j] - r * (wy[j] * n_z - wz[j] * n_y) - (oy * qz - oz * qy);
+      const double gy = lvy[j] - r * (wz[j] * n_x - wx[j] * n_z) - (oz * qx - ox * qz);
+      const double gz = lvz[j] - r * (wx[j] * n_y - wy[j] * n_x) - (ox * qy - oy * qx);
+      const double depth = rho + r - R;
+      // Should the rounding of rho differ from that of the test on rho^2, a grazing ball gets 0,
+      // not -1 ulp (Hertz takes its square root). A NaN passes through.
+      nx[j] = n_x; ny[j] = n_y; nz[j] = n_z; overlap[j] = std::max(depth, 0.0);
+      lvx[j] = gx; lvy[j] = gy; lvz[j] = gz;
+      px[j] = qx; py[j] = qy; pz[j] = qz;
+      vn[j] = gx * n_x + gy * n_y + gz * n_z;
+      v2[j] = gx * gx + gy * gy + gz * gz;
+      out[j] = depth > r;
+      any_out |= out[j];
+    }
+    law.size = first + count;
+    if (!any_out) return count;
+    std::size_t j = 0;
+    while (!out[j]) ++j;
+    return j;
+  }
+
   // The batch's forces onto the balls, and the power the pot delivers: F . v_wall, split into
   // the tumbling part (Omega axis x r) and the swing part (theta' e_x x r).
   template <class Law, class Sink>
@@ -143,9 +349,11 @@ class PotWalls {
     });
   }
 
-  // Adds ball i's contacts with the pot (centre c in the pot frame) to the batch, and forgets the
-  // springs of surfaces it has left; false when the ball has left the pot.
-  bool add_contacts(std::size_t i, const Vec3& c, const dem::Particles& p, dem::SurfaceBatch& batch) {
+  // Adds ball i's contacts with the end plates and fins (centre c in the pot frame) to the batch,
+  // and forgets the springs of surfaces it has left, the shell's too unless `on_shell`; false
+  // when the ball has left the pot.
+  bool add_contacts_beyond_shell(std::size_t i, const Vec3& c, bool on_shell, const dem::Particles& p,
+                                 dem::SurfaceBatch& batch) {
     const Mat3& Q = pose_.orientation;
     const double r = p.radius[i], R = pot_.radius(), half_length = 0.5 * pot_.length;
     const std::size_t base = i * static_cast<std::size_t>(history_.slots_per_ball);
@@ -161,9 +369,7 @@ class PotWalls {
     };
 
     SurfaceContact sc;
-    // Shell.
-    if (dem::cylinder_inside_contact(c, r, R, sc)) apply(sc, base, ContactKind::ball_wall);
-    else release(base);
+    if (!on_shell) release(base);
     // End plates (none in a periodic slice).
     if (!pot_.periodic && dem::plane_contact(c, r, Vec3::UnitZ(), -half_length, sc)) apply(sc, base + 1, ContactKind::ball_wall);
     else release(base + 1);
@@ -197,19 +403,13 @@ class PotWalls {
   const PotGeometry pot_;
   PotMotion motion_;
   const dem::ContactParams params_;
+  const double screen_reach_;
+  bool rescreen_ = true;
+  double screened_time_ = -INFINITY;  // [s] of the last screen
+  double screened_travel_ = 0.0;      // the engine's BallTravel::since_reset then [m]
   dem::WallHistory history_;
   std::vector<double> fin_cos_, fin_sin_;
   std::vector<PowerTally> power_;
-  // Per thread: which balls of its range may touch the pot.
-  struct NearBalls {
-    std::vector<std::uint8_t> flag;
-    std::vector<std::uint32_t> index;  // of the flagged balls, relative to the range's start
-    void resize(std::size_t n) {
-      if (flag.size() >= n) return;
-      flag.resize(n);
-      index.resize(n);
-    }
-  };
   std::vector<NearBalls> near_;
   PotPose pose_{Mat3::Identity(), Vec3::Zero(), Vec3::UnitZ(), 0.0, 0.0};
 };
