@@ -83,7 +83,7 @@ struct Scene {
     const std::size_t before = heap_in_use();
     balls_expected_ = static_cast<std::uint64_t>(spec.balls);
     const double spin = mill::rpm_to_rad_per_s(0.8 * mill::critical_speed_rpm(spec.pot.diameter));
-    const char* reach = std::getenv("MILLOPT_SCREEN");
+    const char* reach = std::getenv("MILLOPT_SCREEN");  // the pot screen's reach in ball radii (README)
     walls = std::make_unique<Walls>(spec.pot, mill::PotMotion(spin, spec.rocking, 0.05), reference_contact(),
                                     spec.balls, max_threads, (reach ? std::atof(reach) : mill::screen_reach_radii) * 0.5 * ball_diameter);
     if (!load_charge(key)) {
@@ -155,12 +155,17 @@ void run_scene(benchmark::State& state, Scene<Fins, Rocking>& sc) {
   const int threads = static_cast<int>(state.range(0));
   const std::size_t before = heap_in_use();
   bench::reset_heap_peak();
-  typename Scene<Fins, Rocking>::Step engine(sc.settings(threads), reference_contact(),
-                                             sc.particles, *sc.walls, sc.ledger);
-  engine.run(200);  // rebuild the list and the contacts' springs
-  const long steps = std::max(50L, static_cast<long>(3e6 / static_cast<double>(sc.particles.size())));
-  time_steps(state, engine, steps, sc.particles.size(), sc.bytes, before);
-  sc.time = engine.time();
+  {
+    typename Scene<Fins, Rocking>::Step engine(sc.settings(threads), reference_contact(),
+                                               sc.particles, *sc.walls, sc.ledger);
+    engine.run(200);  // rebuild the list and the contacts' springs
+    const long steps = std::max(50L, static_cast<long>(3e6 / static_cast<double>(sc.particles.size())));
+    time_steps(state, engine, steps, sc.particles.size(), sc.bytes, before);
+    sc.time = engine.time();
+  }
+  // What the scene kept of this run (the walls' per-thread buffers, sized at their first use),
+  // so that the next benchmark on it counts them too.
+  if (const std::size_t after = heap_in_use(); after > before) sc.bytes += after - before;
 }
 
 void bench_60L_fins(benchmark::State& st) { run_scene(st, scene<true, false>("60L_fins", paper_60L(true))); }
