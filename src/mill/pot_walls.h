@@ -115,6 +115,7 @@ class PotWalls {
         near.index[near.screened] = static_cast<std::uint32_t>(k);
         near.screened += near.flag[k];
       }
+      near.resize_screened();
     }
     // Of the screened balls: those on the shell, which a vectorised pass adds, and those that
     // may touch an end plate or a fin or have a spring to release, which go through the scalar
@@ -162,12 +163,17 @@ class PotWalls {
     std::vector<std::uint8_t> flag;
     std::vector<std::uint32_t> index;            // `screened` of them
     std::vector<std::uint32_t> on_shell, beyond;  // balls; positions in `index`
+    std::vector<double> x, y, z, radius;          // of the screened balls, in the order of `index`
     void resize(std::size_t n) {
       if (flag.size() >= n) return;
       flag.resize(n);
       index.resize(n);
       on_shell.resize(n);
       beyond.resize(n);
+    }
+    void resize_screened() {  // after a screen
+      if (x.size() >= screened) return;
+      for (auto* v : {&x, &y, &z, &radius}) v->resize(screened);
     }
   };
 
@@ -243,32 +249,43 @@ class PotWalls {
   // touch an end plate or a fin. The shell test is cylinder_inside_contact's; the others are
   // widened by `margin`.
   void sort_screened(const dem::Particles& p, NearBalls& near, double margin) const {
+    copy_screened(p, near);
     const PotFrame f(pose_.orientation);
     const double R = pot_.radius();
     const double half_length = pot_.periodic ? INFINITY : 0.5 * pot_.length;
-    const std::size_t lo = near.lo, n = near.screened;
-    const double *__restrict x = p.x.data() + lo, *__restrict y = p.y.data() + lo, *__restrict z = p.z.data() + lo;
-    const double* __restrict radius = p.radius.data() + lo;
-    const std::uint32_t* __restrict index = near.index.data();
+    const std::size_t n = near.screened;
+    const double *__restrict x = near.x.data(), *__restrict y = near.y.data(), *__restrict z = near.z.data();
+    const double* __restrict radius = near.radius.data();
     std::uint8_t* __restrict flag = near.flag.data();
 #pragma omp simd
     for (std::size_t m = 0; m < n; ++m) {
-      const std::size_t k = index[m];
-      const double u = f.u(x[k], y[k], z[k]), v = f.v(x[k], y[k], z[k]), w = f.w(x[k], y[k], z[k]);
-      const double reach = R - radius[k], rho2 = u * u + v * v;
+      const double u = f.u(x[m], y[m], z[m]), v = f.v(x[m], y[m], z[m]), w = f.w(x[m], y[m], z[m]);
+      const double reach = R - radius[m], rho2 = u * u + v * v;
       const bool shell = !((reach > 0.0) & (rho2 <= reach * reach)) & (rho2 != 0.0);
-      const bool plate = std::abs(w) >= half_length - radius[k] - margin;
+      const bool plate = std::abs(w) >= half_length - radius[m] - margin;
       flag[m] = static_cast<std::uint8_t>(shell | (plate << 1));
     }
     if constexpr (HasFins) {
       for (std::size_t fin = 0; fin < fin_cos_.size(); ++fin) {
         const FinFrame g(f, fin_cos_[fin], fin_sin_[fin], pot_.fins, R, margin);
 #pragma omp simd
-        for (std::size_t m = 0; m < n; ++m) {
-          const std::size_t k = index[m];
-          flag[m] |= static_cast<std::uint8_t>(g.near(x[k], y[k], z[k], radius[k]) << 1);
-        }
+        for (std::size_t m = 0; m < n; ++m) flag[m] |= static_cast<std::uint8_t>(g.near(x[m], y[m], z[m], radius[m]) << 1);
       }
+    }
+  }
+
+  // The screened balls' centres and radii into contiguous arrays, in scalar loads: the passes
+  // over them then read plain vectors (gathers cost more than they save on some cores).
+  [[gnu::optimize("no-tree-vectorize")]] static void copy_screened(const dem::Particles& p, NearBalls& near) {
+    const std::size_t n = near.screened;
+    const double *__restrict x = p.x.data() + near.lo, *__restrict y = p.y.data() + near.lo,
+                 *__restrict z = p.z.data() + near.lo, *__restrict radius = p.radius.data() + near.lo;
+    double *__restrict cx = near.x.data(), *__restrict cy = near.y.data(), *__restrict cz = near.z.data(),
+           *__restrict cr = near.radius.data();
+    const std::uint32_t* __restrict index = near.index.data();
+    for (std::size_t m = 0; m < n; ++m) {
+      const std::uint32_t k = index[m];
+      cx[m] = x[k]; cy[m] = y[k]; cz[m] = z[k]; cr[m] = radius[k];
     }
   }
 
