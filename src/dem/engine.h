@@ -16,7 +16,8 @@
 // contact_skin since the last refresh: twice the sum over the steps of the fastest ball's drift.
 // A pair outside them cannot touch, and touching pairs are always inside, so the contacts, their
 // order and every sum are those of a pass over the whole list; most steps look at about half of
-// the pairs (1.5 of 2.7 a ball in the 60 L reference).
+// the pairs (1.5 of 2.7 a ball in the 60 L reference). The boundary is told the same travel
+// (ball_travel.h), so that it too can keep a screen of the balls near its surfaces.
 //
 // A monosized charge (every ball of one radius and mass, checked at each run() call) runs a pair
 // stage that takes them as constants instead of loading four per pair; same arithmetic, so the
