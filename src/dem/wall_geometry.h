@@ -26,13 +26,20 @@ inline bool plane_contact(const Vec3& c, double r, const Vec3& n, double offset,
   return true;
 }
 
+// Whether a sphere of radius r whose centre is rho2 = x^2 + y^2 off the axis touches the inside
+// of a cylinder of radius R about the z axis: the test of cylinder_inside_contact, alone for
+// vectorised passes (bitwise, no branch). A centre on the axis only touches when r >= R, which
+// the scene validator refuses; it is reported as no contact (it has no normal).
+inline bool cylinder_inside_touches(double rho2, double r, double R) {
+  const double reach = R - r;
+  return !((reach > 0.0) & (rho2 <= reach * reach)) & (rho2 != 0.0);
+}
+
 // Inside of a cylinder of radius R about the z axis (infinite length; end plates are planes).
 inline bool cylinder_inside_contact(const Vec3& c, double r, double R, SurfaceContact& out) {
   const double rho2 = c.x() * c.x() + c.y() * c.y();
-  const double reach = R - r;
-  if (reach > 0.0 && rho2 <= reach * reach) return false;
+  if (!cylinder_inside_touches(rho2, r, R)) return false;
   const double rho = std::sqrt(rho2);
-  if (rho == 0.0) return false;  // only when r >= R: refused by the scene validator
   const Vec3 radial(c.x() / rho, c.y() / rho, 0.0);
   out.normal = -radial;
   out.overlap = rho + r - R;

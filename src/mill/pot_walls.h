@@ -76,8 +76,7 @@ class PotWalls {
   // Replaces the motion, e.g. to start the pot turning once the charge has settled.
   void start_motion(const PotMotion& motion) {
     motion_ = motion;
-    rescreen_ = true;
-    screened_time_ = -INFINITY;  // and at the next evaluation
+    screened_time_ = -INFINITY;  // the next evaluation rescreens
   }
   void permute(const std::vector<std::uint32_t>& order) { history_.permute(order); }
   const char* escape_cause() const {
@@ -221,11 +220,18 @@ class PotWalls {
                              (std::abs(w) >= half_length - radius[k] - margin);
       flag[k] = static_cast<std::uint8_t>(near_wall | (contacts[k] != 0));
     }
+    mark_fins(f, x, y, z, radius, n, margin, 1, flag);
+  }
+
+  // flag[k] |= bit for each ball k < n (centres x, y, z, radii) within `margin` of a fin's reach.
+  void mark_fins(const PotFrame& f, const double* __restrict x, const double* __restrict y,
+                 const double* __restrict z, const double* __restrict radius, std::size_t n, double margin,
+                 std::uint8_t bit, std::uint8_t* __restrict flag) const {
     if constexpr (HasFins) {
       for (std::size_t fin = 0; fin < fin_cos_.size(); ++fin) {
-        const FinFrame g(f, fin_cos_[fin], fin_sin_[fin], pot_.fins, R, margin);
+        const FinFrame g(f, fin_cos_[fin], fin_sin_[fin], pot_.fins, pot_.radius(), margin);
 #pragma omp simd
-        for (std::size_t k = 0; k < n; ++k) flag[k] |= static_cast<std::uint8_t>(g.near(x[k], y[k], z[k], radius[k]));
+        for (std::size_t k = 0; k < n; ++k) flag[k] |= static_cast<std::uint8_t>(g.near(x[k], y[k], z[k], radius[k]) * bit);
       }
     }
   }
@@ -260,18 +266,11 @@ class PotWalls {
 #pragma omp simd
     for (std::size_t m = 0; m < n; ++m) {
       const double u = f.u(x[m], y[m], z[m]), v = f.v(x[m], y[m], z[m]), w = f.w(x[m], y[m], z[m]);
-      const double reach = R - radius[m], rho2 = u * u + v * v;
-      const bool shell = !((reach > 0.0) & (rho2 <= reach * reach)) & (rho2 != 0.0);
+      const bool shell = dem::cylinder_inside_touches(u * u + v * v, radius[m], R);
       const bool plate = std::abs(w) >= half_length - radius[m] - margin;
       flag[m] = static_cast<std::uint8_t>(shell | (plate << 1));
     }
-    if constexpr (HasFins) {
-      for (std::size_t fin = 0; fin < fin_cos_.size(); ++fin) {
-        const FinFrame g(f, fin_cos_[fin], fin_sin_[fin], pot_.fins, R, margin);
-#pragma omp simd
-        for (std::size_t m = 0; m < n; ++m) flag[m] |= static_cast<std::uint8_t>(g.near(x[m], y[m], z[m], radius[m]) << 1);
-      }
-    }
+    mark_fins(f, x, y, z, radius, n, margin, 2, flag);
   }
 
   // The screened balls' centres and radii into contiguous arrays, in scalar loads: the passes
