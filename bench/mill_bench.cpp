@@ -68,6 +68,17 @@ SceneSpec scaled_60L(int balls) {
   return {{0.344 * s, 0.690 * s, mill::Fins{3, 0.020, 0.010}}, balls, {}, 0.25};
 }
 
+// The pot screen's reach in ball radii: MILLOPT_SCREEN (README), else the mill's own.
+double screen_reach_radii() {
+  const char* text = std::getenv("MILLOPT_SCREEN");
+  if (!text) return mill::screen_reach_radii;
+  char* end = nullptr;
+  const double k = std::strtod(text, &end);
+  if (end == text || *end != '\0' || !(k >= 0.0) || !std::isfinite(k))
+    throw std::invalid_argument(std::string("MILLOPT_SCREEN=") + text + ": expected a number of ball radii >= 0");
+  return k;
+}
+
 template <bool Fins, bool Rocking>
 struct Scene {
   using Walls = mill::PotWalls<Fins, Rocking>;
@@ -83,9 +94,8 @@ struct Scene {
     const std::size_t before = heap_in_use();
     balls_expected_ = static_cast<std::uint64_t>(spec.balls);
     const double spin = mill::rpm_to_rad_per_s(0.8 * mill::critical_speed_rpm(spec.pot.diameter));
-    const char* reach = std::getenv("MILLOPT_SCREEN");  // the pot screen's reach in ball radii (README)
     walls = std::make_unique<Walls>(spec.pot, mill::PotMotion(spin, spec.rocking, 0.05), reference_contact(),
-                                    spec.balls, max_threads, (reach ? std::atof(reach) : mill::screen_reach_radii) * 0.5 * ball_diameter);
+                                    spec.balls, max_threads, screen_reach_radii() * 0.5 * ball_diameter);
     if (!load_charge(key)) {
       for (const auto& x : mill::place_balls(spec.pot, ball_diameter, spec.balls, 1))
         particles.add_sphere(x, ball_diameter / 2, density);

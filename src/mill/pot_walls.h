@@ -3,11 +3,11 @@
 // pot frame (no mesh). Instantiated per scene with or without fins and rocking, so a smooth
 // tumbling pot runs none of the fin or swing arithmetic.
 //
-// Most balls touch nothing. Vectorised passes over a thread's range screen the balls within
-// `screen_reach` of a surface (and those with a contact), and the screen is kept until the balls
-// and the pot may have closed by `screen_reach`: the engine's bound on the balls' travel
-// (dem/ball_travel.h) plus the fastest pot point's speed times the time since. A ball outside the
-// screen can neither touch nor hold a contact, so a kept screen changes no result
+// Most balls touch nothing. Vectorised passes over a thread's range (pot_screen.h) screen the
+// balls within `screen_reach` of a surface (and those with a contact), and the screen is kept
+// until the balls and the pot may have closed by `screen_reach`: the engine's bound on the balls'
+// travel (dem/ball_travel.h) plus the fastest pot point's speed times the time since. A ball
+// outside the screen can neither touch nor hold a contact, so a kept screen changes no result
 // (tests/mill/pot_walls_test.cpp).
 //
 // At each step a vectorised pass sorts the screened balls. Those on the shell (most of the
@@ -30,6 +30,7 @@
 #include "dem/wall_contact.h"
 #include "mill/pot_geometry.h"
 #include "mill/pot_motion.h"
+#include "mill/pot_screen.h"
 
 namespace millopt::mill {
 
@@ -53,14 +54,11 @@ class PotWalls {
   // screen_reach [m]: see above; 0 screens at every evaluation.
   PotWalls(const PotGeometry& pot, const PotMotion& motion, const dem::ContactParams& ball_wall, std::size_t balls,
            int threads, double screen_reach)
-      : pot_(pot), motion_(motion), params_(ball_wall), screen_reach_(screen_reach), power_(threads), near_(threads) {
+      : pot_(pot), motion_(motion), params_(ball_wall), screen_reach_(screen_reach), screen_(pot), power_(threads),
+        near_(threads) {
     if (!(screen_reach >= 0.0) || !std::isfinite(screen_reach))
       throw std::invalid_argument("pot screen reach must be >= 0 and finite, in m");
     history_.resize(balls, first_fin_slot + (HasFins ? pot.fins.count : 0));
-    for (int k = 0; k < (HasFins ? pot.fins.count : 0); ++k) {
-      fin_cos_.push_back(std::cos(pot.fin_angle(k)));
-      fin_sin_.push_back(std::sin(pot.fin_angle(k)));
-    }
   }
 
   void begin_force_evaluation(double time, const dem::BallTravel& travel) {
@@ -102,24 +100,14 @@ class PotWalls {
   template <class Law, class Sink>
   void add_forces(std::size_t lo, std::size_t hi, dem::Particles& p, double dt, int thread, Sink& sink,
                   std::size_t& escaped) {
-    NearBalls& near = near_[thread];
+    ScreenedBalls& near = near_[thread];
     const double exact = 1e-9 * pot_.radius();  // only rounding
-    if (rescreen_ || near.lo != lo || near.hi != hi) {
-      near.resize(hi - lo);
-      near.lo = lo;
-      near.hi = hi;
-      flag_near(p, lo, hi - lo, screen_reach_ + exact, near.flag.data());
-      near.screened = 0;
-      for (std::size_t k = 0; k < hi - lo; ++k) {  // compaction without a branch
-        near.index[near.screened] = static_cast<std::uint32_t>(k);
-        near.screened += near.flag[k];
-      }
-      near.resize_screened();
-    }
+    if (rescreen_ || near.lo != lo || near.hi != hi)
+      screen_.screen(p, lo, hi, pose_.orientation, history_.contacts.data(), screen_reach_ + exact, near);
     // Of the screened balls: those on the shell, which a vectorised pass adds, and those that
     // may touch an end plate or a fin or have a spring to release, which go through the scalar
     // contact code after them (so each ball's forces add up in the order shell, plates, fins).
-    sort_screened(p, near, exact);
+    screen_.sort(p, pose_.orientation, exact, near);
     const std::uint8_t* __restrict sort = near.flag.data();
     const std::uint8_t* __restrict contacts = history_.contacts.data() + lo;
     const std::size_t slots = static_cast<std::size_t>(history_.slots_per_ball);
@@ -155,38 +143,6 @@ class PotWalls {
   }
 
  private:
-  // Per thread: which balls of its range [lo, hi) the last screen kept, and how they touch the
-  // pot now (indices relative to lo).
-  struct NearBalls {
-    std::size_t lo = 0, hi = 0, screened = 0;
-    std::vector<std::uint8_t> flag;
-    std::vector<std::uint32_t> index;            // `screened` of them
-    std::vector<std::uint32_t> on_shell, beyond;  // balls; positions in `index`
-    std::vector<double> x, y, z, radius;          // of the screened balls, in the order of `index`
-    void resize(std::size_t n) {
-      if (flag.size() >= n) return;
-      flag.resize(n);
-      index.resize(n);
-      on_shell.resize(n);
-      beyond.resize(n);
-    }
-    void resize_screened() {  // after a screen
-      if (x.size() >= screened) return;
-      for (auto* v : {&x, &y, &z, &radius}) v->resize(screened);
-    }
-  };
-
-  // The pot-frame centre of a ball: Q^T x, spelled out so that every pass computes it alike.
-  struct PotFrame {
-    double q00, q10, q20, q01, q11, q21, q02, q12, q22;
-    explicit PotFrame(const Mat3& Q)
-        : q00(Q(0, 0)), q10(Q(1, 0)), q20(Q(2, 0)), q01(Q(0, 1)), q11(Q(1, 1)), q21(Q(2, 1)), q02(Q(0, 2)),
-          q12(Q(1, 2)), q22(Q(2, 2)) {}
-    double u(double x, double y, double z) const { return q00 * x + q10 * y + q20 * z; }
-    double v(double x, double y, double z) const { return q01 * x + q11 * y + q21 * z; }
-    double w(double x, double y, double z) const { return q02 * x + q12 * y + q22 * z; }
-  };
-
   // No point of the pot moves faster than this [m/s]: Omega R about the pot axis, plus for a
   // rocking pot |theta'| at most A 2 pi f times the farthest point's distance from the swing axis.
   double wall_speed_bound() const {
@@ -199,96 +155,7 @@ class PotWalls {
     return v;
   }
 
-  // flag[k] = whether ball lo + k (k < n) is within `margin` of touching the shell, an end plate
-  // or a fin, or has a contact to release. Vectorised passes that write one flag a ball and
-  // nothing else; each test is the contact code's own, widened by `margin`.
-  void flag_near(const dem::Particles& p, std::size_t lo, std::size_t n, double margin,
-                 std::uint8_t* __restrict flag) const {
-    const PotFrame f(pose_.orientation);
-    const double R = pot_.radius();
-    // A periodic slice has no end plates: no centre is near them.
-    const double half_length = pot_.periodic ? INFINITY : 0.5 * pot_.length;
-    const double *__restrict x = p.x.data() + lo, *__restrict y = p.y.data() + lo, *__restrict z = p.z.data() + lo;
-    const double* __restrict radius = p.radius.data() + lo;
-    const std::uint8_t* __restrict contacts = history_.contacts.data() + lo;
-#pragma omp simd
-    for (std::size_t k = 0; k < n; ++k) {
-      const double u = f.u(x[k], y[k], z[k]), v = f.v(x[k], y[k], z[k]), w = f.w(x[k], y[k], z[k]);
-      const double clear = R - radius[k] - margin;
-      // Bitwise, not short-circuit: no branch in the loop.
-      const bool near_wall = (clear <= 0.0) | (u * u + v * v >= clear * clear) |
-                             (std::abs(w) >= half_length - radius[k] - margin);
-      flag[k] = static_cast<std::uint8_t>(near_wall | (contacts[k] != 0));
-    }
-    mark_fins(f, x, y, z, radius, n, margin, 1, flag);
-  }
-
-  // flag[k] |= bit for each ball k < n (centres x, y, z, radii) within `margin` of a fin's reach.
-  void mark_fins(const PotFrame& f, const double* __restrict x, const double* __restrict y,
-                 const double* __restrict z, const double* __restrict radius, std::size_t n, double margin,
-                 std::uint8_t bit, std::uint8_t* __restrict flag) const {
-    if constexpr (HasFins) {
-      for (std::size_t fin = 0; fin < fin_cos_.size(); ++fin) {
-        const FinFrame g(f, fin_cos_[fin], fin_sin_[fin], pot_.fins, pot_.radius(), margin);
-#pragma omp simd
-        for (std::size_t k = 0; k < n; ++k) flag[k] |= static_cast<std::uint8_t>(g.near(x[k], y[k], z[k], radius[k]) * bit);
-      }
-    }
-  }
-
-  // A fin is a box from R - height outwards, width wide: a ball can touch it only within r of its
-  // inner face and of its sides (the tests of add_contacts_beyond_shell), here in world
-  // coordinates and widened by `margin`.
-  struct FinFrame {
-    double ux, uy, uz, sx, sy, sz, inner, side;  // the fin's radial (u) and tangential (s) directions
-    FinFrame(const PotFrame& f, double cs, double sn, const Fins& fins, double R, double margin)
-        : ux(cs * f.q00 + sn * f.q01), uy(cs * f.q10 + sn * f.q11), uz(cs * f.q20 + sn * f.q21),
-          sx(cs * f.q01 - sn * f.q00), sy(cs * f.q11 - sn * f.q10), sz(cs * f.q21 - sn * f.q20),
-          inner(R - fins.height - margin), side(0.5 * fins.width + margin) {}
-    bool near(double x, double y, double z, double r) const {
-      const double u = ux * x + uy * y + uz * z, s = sx * x + sy * y + sz * z;
-      return (u > inner - r) & (std::abs(s) < side + r);
-    }
-  };
-
-  // For the screened balls m: bit 0 of flag[m]: ball index[m] touches the shell; bit 1: it may
-  // touch an end plate or a fin. The shell test is cylinder_inside_contact's; the others are
-  // widened by `margin`.
-  void sort_screened(const dem::Particles& p, NearBalls& near, double margin) const {
-    copy_screened(p, near);
-    const PotFrame f(pose_.orientation);
-    const double R = pot_.radius();
-    const double half_length = pot_.periodic ? INFINITY : 0.5 * pot_.length;
-    const std::size_t n = near.screened;
-    const double *__restrict x = near.x.data(), *__restrict y = near.y.data(), *__restrict z = near.z.data();
-    const double* __restrict radius = near.radius.data();
-    std::uint8_t* __restrict flag = near.flag.data();
-#pragma omp simd
-    for (std::size_t m = 0; m < n; ++m) {
-      const double u = f.u(x[m], y[m], z[m]), v = f.v(x[m], y[m], z[m]), w = f.w(x[m], y[m], z[m]);
-      const bool shell = dem::cylinder_inside_touches(u * u + v * v, radius[m], R);
-      const bool plate = std::abs(w) >= half_length - radius[m] - margin;
-      flag[m] = static_cast<std::uint8_t>(shell | (plate << 1));
-    }
-    mark_fins(f, x, y, z, radius, n, margin, 2, flag);
-  }
-
-  // The screened balls' centres and radii into contiguous arrays, in scalar loads: the passes
-  // over them then read plain vectors (gathers cost more than they save on some cores).
-  [[gnu::optimize("no-tree-vectorize")]] static void copy_screened(const dem::Particles& p, NearBalls& near) {
-    const std::size_t n = near.screened;
-    const double *__restrict x = p.x.data() + near.lo, *__restrict y = p.y.data() + near.lo,
-                 *__restrict z = p.z.data() + near.lo, *__restrict radius = p.radius.data() + near.lo;
-    double *__restrict cx = near.x.data(), *__restrict cy = near.y.data(), *__restrict cz = near.z.data(),
-           *__restrict cr = near.radius.data();
-    const std::uint32_t* __restrict index = near.index.data();
-    for (std::size_t m = 0; m < n; ++m) {
-      const std::uint32_t k = index[m];
-      cx[m] = x[k]; cy[m] = y[k]; cz[m] = z[k]; cr[m] = radius[k];
-    }
-  }
-
-  // The shell contacts of balls lo + ball[j], j < count, which all touch it (sort_screened), into
+  // The shell contacts of balls lo + ball[j], j < count, which all touch it (PotScreen::sort), into
   // the batch's next lanes: their kinematics in scalar loads (gathers cost more than they save on
   // some cores), then the geometry vectorised. Returns the first j whose centre has crossed the
   // shell, or count.
@@ -397,9 +264,10 @@ class PotWalls {
       const double hw = 0.5 * pot_.fins.width;
       const double fin_end = pot_.periodic ? 1e9 : half_length;  // a periodic slice's fins never end
       const Vec3 lo(R - pot_.fins.height, -hw, -fin_end), hi(R + pot_.fins.width, hw, fin_end);
-      for (int k = 0; k < static_cast<int>(fin_cos_.size()); ++k) {
+      const std::vector<double>&fin_cos = screen_.fin_cos(), &fin_sin = screen_.fin_sin();
+      for (int k = 0; k < static_cast<int>(fin_cos.size()); ++k) {
         const std::size_t slot = base + first_fin_slot + k;
-        const double cs = fin_cos_[k], sn = fin_sin_[k];
+        const double cs = fin_cos[k], sn = fin_sin[k];
         const double u = cs * c.x() + sn * c.y(), s = -sn * c.x() + cs * c.y();
         // Beyond r of the fin's inner face or of its sides box_contact finds nothing either.
         const bool beside = u > lo.x() - r && std::abs(s) < hw + r;
@@ -423,10 +291,10 @@ class PotWalls {
   bool rescreen_ = true;
   double screened_time_ = -INFINITY;  // [s] of the last screen
   double screened_travel_ = 0.0;      // the engine's BallTravel::since_reset then [m]
+  const PotScreen<HasFins> screen_;
   dem::WallHistory history_;
-  std::vector<double> fin_cos_, fin_sin_;
   std::vector<PowerTally> power_;
-  std::vector<NearBalls> near_;
+  std::vector<ScreenedBalls> near_;  // per thread
   PotPose pose_{Mat3::Identity(), Vec3::Zero(), Vec3::UnitZ(), 0.0, 0.0};
 };
 
