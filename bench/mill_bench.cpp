@@ -69,7 +69,7 @@ SceneSpec scaled_60L(int balls) {
 }
 
 // The pot screen's reach in ball radii: MILLOPT_SCREEN (README), else the mill's own.
-double screen_reach_radii() {
+double screen_reach_from_env() {
   const char* text = std::getenv("MILLOPT_SCREEN");
   if (!text) return mill::screen_reach_radii;
   char* end = nullptr;
@@ -95,7 +95,7 @@ struct Scene {
     balls_expected_ = static_cast<std::uint64_t>(spec.balls);
     const double spin = mill::rpm_to_rad_per_s(0.8 * mill::critical_speed_rpm(spec.pot.diameter));
     walls = std::make_unique<Walls>(spec.pot, mill::PotMotion(spin, spec.rocking, 0.05), reference_contact(),
-                                    spec.balls, max_threads, screen_reach_radii() * 0.5 * ball_diameter);
+                                    spec.balls, max_threads, screen_reach_from_env() * 0.5 * ball_diameter);
     if (!load_charge(key)) {
       for (const auto& x : mill::place_balls(spec.pot, ball_diameter, spec.balls, 1))
         particles.add_sphere(x, ball_diameter / 2, density);

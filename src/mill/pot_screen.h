@@ -8,8 +8,8 @@
 #include <vector>
 
 #include "dem/particles.h"
-#include "dem/wall_geometry.h"
 #include "dem/vec3.h"
+#include "dem/wall_geometry.h"
 #include "mill/pot_geometry.h"
 
 namespace millopt::mill {
@@ -99,8 +99,7 @@ class PotScreen {
   void sort(const dem::Particles& p, const Mat3& orientation, double margin, ScreenedBalls& near) const {
     copy_screened(p, near);
     const PotFrame f(orientation);
-    const double R = pot_.radius();
-    const double half_length = pot_.periodic ? INFINITY : 0.5 * pot_.length;
+    const double R = pot_.radius(), half_length = plate_half_length();
     const std::size_t n = near.screened;
     const double *__restrict x = near.x.data(), *__restrict y = near.y.data(), *__restrict z = near.z.data();
     const double* __restrict radius = near.radius.data();
@@ -116,14 +115,16 @@ class PotScreen {
   }
 
  private:
+  // The end plates' distance from the middle [m]; a periodic slice has none, so that no centre
+  // is near them.
+  double plate_half_length() const { return pot_.periodic ? INFINITY : 0.5 * pot_.length; }
+
   // flag[k] = whether ball lo + k (k < n) is within `margin` of touching a surface, or has a
   // contact to release.
   void flag_near(const dem::Particles& p, std::size_t lo, std::size_t n, const Mat3& orientation,
                  const std::uint8_t* __restrict contacts_of_all, double margin, std::uint8_t* __restrict flag) const {
     const PotFrame f(orientation);
-    const double R = pot_.radius();
-    // A periodic slice has no end plates: no centre is near them.
-    const double half_length = pot_.periodic ? INFINITY : 0.5 * pot_.length;
+    const double R = pot_.radius(), half_length = plate_half_length();
     const double *__restrict x = p.x.data() + lo, *__restrict y = p.y.data() + lo, *__restrict z = p.z.data() + lo;
     const double* __restrict radius = p.radius.data() + lo;
     const std::uint8_t* __restrict contacts = contacts_of_all + lo;
