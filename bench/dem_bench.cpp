@@ -91,28 +91,27 @@ void dense_bed(benchmark::State& state) {
 }
 
 // Ball-count scaling on a workload whose density does not depend on the count: a simple cubic
-// lattice of per_side^3 balls at a spacing 0.01 % below the diameter (six touching neighbours
+// lattice of count[0] x count[1] x count[2] balls at a spacing 0.01 % below the diameter (six touching neighbours
 // each) in a box that fits it, without gravity, with random velocities of a few cm/s, under the
 // reference physics (Hertz-Mindlin, e = 0.2, dt = 10 us). A mill cannot serve here: a larger pot
 // holds a deeper bed, with more contacts per ball.
-void box_scaling(benchmark::State& state) {
-  const int per_side = static_cast<int>(state.range(0)), threads = static_cast<int>(state.range(1));
+void touching_lattice(benchmark::State& state, const int (&count)[3], int threads) {
   const std::size_t before = heap_in_use();
   millopt::bench::reset_heap_peak();
   Particles p;
   std::mt19937 rng(2);
   std::uniform_real_distribution<double> speed(-0.05, 0.05);
-  const double spacing = 2.0 * radius * (1.0 - 1e-4), box = (per_side - 1) * spacing + 2.0 * radius;
-  for (int ix = 0; ix < per_side; ++ix)
-    for (int iy = 0; iy < per_side; ++iy)
-      for (int iz = 0; iz < per_side; ++iz) {
+  const double spacing = 2.0 * radius * (1.0 - 1e-4);
+  for (int ix = 0; ix < count[0]; ++ix)
+    for (int iy = 0; iy < count[1]; ++iy)
+      for (int iz = 0; iz < count[2]; ++iz) {
         const std::size_t i = p.add_sphere(Vec3(radius + ix * spacing, radius + iy * spacing, radius + iz * spacing), radius, density);
         p.set_velocity(i, Vec3(speed(rng), speed(rng), speed(rng)));
       }
   std::vector<PlaneWall> walls;
   for (int k = 0; k < 3; ++k) {
     walls.push_back({Vec3::Unit(k), 0.0});
-    walls.push_back({-Vec3::Unit(k), -box});
+    walls.push_back({-Vec3::Unit(k), -((count[k] - 1) * spacing + 2.0 * radius)});
   }
   const ContactParams c = millopt::bench::reference_contact();
   PlaneWalls boundary(walls, c, p.size());
@@ -127,6 +126,19 @@ void box_scaling(benchmark::State& state) {
   time_steps(state, engine, steps, p.size(), 0, before);
 }
 
+// A cube of per_side^3 balls: the cross-section, and with it the partner window (the list is in
+// cell order along z, y, x), grows with the count.
+void box_scaling(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  touching_lattice(state, {n, n, n}, static_cast<int>(state.range(1)));
+}
+
+// A column of 20 x 20 x length balls, long along the list's slowest axis: the same partner
+// window (about 800 balls) at every count, so that the count alone changes.
+void box_column(benchmark::State& state) {
+  touching_lattice(state, {20, 20, static_cast<int>(state.range(0))}, static_cast<int>(state.range(1)));
+}
+
 }  // namespace
 
 // 12 x 24 x 12 = 3456 balls, 1 and 2 threads.
@@ -135,5 +147,7 @@ BENCHMARK(dense_bed<HertzMindlin>)->Args({12, 1})->Args({12, 2})->Unit(benchmark
 
 // Args: {balls per side, threads}: 1000, 8000, 39304, 148877 balls.
 BENCHMARK(box_scaling)->ArgsProduct({{10, 20, 34, 53}, {1, 2}})->Unit(benchmark::kMillisecond)->UseRealTime();
+// Args: {length, threads}: 8000, 39200, 148800 balls.
+BENCHMARK(box_column)->ArgsProduct({{20, 98, 372}, {1, 2}})->Unit(benchmark::kMillisecond)->UseRealTime();
 
 BENCHMARK_MAIN();
