@@ -91,10 +91,10 @@ void dense_bed(benchmark::State& state) {
 }
 
 // Ball-count scaling on a workload whose density does not depend on the count: a simple cubic
-// lattice of count[0] x count[1] x count[2] balls at a spacing 0.01 % below the diameter (six touching neighbours
-// each) in a box that fits it, without gravity, with random velocities of a few cm/s, under the
-// reference physics (Hertz-Mindlin, e = 0.2, dt = 10 us). A mill cannot serve here: a larger pot
-// holds a deeper bed, with more contacts per ball.
+// lattice of count[0] x count[1] x count[2] balls at a spacing 0.01 % below the diameter (six
+// touching neighbours each) in a box that fits it, without gravity, with random velocities of a
+// few cm/s, under the reference physics (Hertz-Mindlin, e = 0.2, dt = 10 us). A mill cannot serve
+// here: a larger pot holds a deeper bed, with more contacts per ball.
 void touching_lattice(benchmark::State& state, const int (&count)[3], int threads) {
   const std::size_t before = heap_in_use();
   millopt::bench::reset_heap_peak();
