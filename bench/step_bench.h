@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cstddef>
+#include <cstdint>
 
 #include "dem/contact_params.h"
 #include "dem/engine.h"
@@ -48,8 +49,10 @@ void time_steps(benchmark::State& state, Step& engine, long steps, std::size_t b
   state.counters["list_pairs_per_particle"] = static_cast<double>(engine.neighbours().pair_count()) / n;
   state.counters["ns_per_contact"] =
       Counter(1e-9 * contacts * static_cast<double>(steps), Counter::kIsIterationInvariantRate | Counter::kInvert);
-  std::size_t reach = 0;
-  for (int t = 0; t < engine.neighbours().threads(); ++t) reach = std::max(reach, engine.neighbours().partner_reach(t));
+  // The largest j - i of the list: how far ahead in memory a ball's partners lie.
+  const dem::NeighborList& list = engine.neighbours();
+  std::uint32_t reach = 0;
+  for (std::size_t k = 0; k < list.pair_count(); ++k) reach = std::max(reach, list.partner[k] - list.owner[k]);
   state.counters["partner_reach"] = static_cast<double>(reach);
   state.counters["candidates_per_particle"] = static_cast<double>(engine.candidate_pairs()) / n;
   const double stepped = static_cast<double>(steps * static_cast<long>(state.iterations()));

@@ -183,7 +183,6 @@ void NeighborList::list_pairs(const Particles& p) {
 void NeighborList::split_ranges(std::size_t n) {
   range_.assign(threads_ + 1, n);
   touch_end_.assign(threads_, 0);
-  reach_.assign(threads_, 0);
   range_[0] = 0;
   // Equal shares of the work, counted as pairs plus one per particle (the wall loop).
   const double total = static_cast<double>(offsets_[n]) + static_cast<double>(n);
@@ -195,13 +194,10 @@ void NeighborList::split_ranges(std::size_t n) {
   }
 #pragma omp parallel for schedule(static, 1) num_threads(threads_)
   for (int t = 0; t < threads_; ++t) {
-    std::size_t hi = range_[t + 1], reach = 0;
-    for (std::size_t k = offsets_[range_[t]]; k < offsets_[range_[t + 1]]; ++k) {
+    std::size_t hi = range_[t + 1];
+    for (std::size_t k = offsets_[range_[t]]; k < offsets_[range_[t + 1]]; ++k)
       hi = std::max<std::size_t>(hi, partner[k] + 1);
-      reach = std::max<std::size_t>(reach, partner[k] - owner[k]);
-    }
     touch_end_[t] = hi;
-    reach_[t] = reach;
   }
 }
 

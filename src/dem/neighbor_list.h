@@ -58,8 +58,6 @@ class NeighborList {
   std::size_t range_begin(int t) const { return range_[t]; }
   std::size_t range_end(int t) const { return range_[t + 1]; }
   std::size_t touch_end(int t) const { return touch_end_[t]; }
-  // The largest j - i over thread t's pairs: how far ahead of its owner a partner may lie.
-  std::size_t partner_reach(int t) const { return reach_[t]; }
 
   long builds() const { return builds_; }
 
@@ -82,7 +80,7 @@ class NeighborList {
   long builds_ = 0;
   std::vector<std::uint32_t> offsets_;
   std::vector<double> ref_x_, ref_y_, ref_z_;
-  std::vector<std::size_t> range_, touch_end_, reach_;
+  std::vector<std::size_t> range_, touch_end_;
   // Cell grid of the last build.
   double cell_size_ = 0.0;
   double origin_[3] = {0, 0, 0};

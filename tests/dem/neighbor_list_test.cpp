@@ -41,7 +41,7 @@ TEST(NeighborList, BuildListsEveryPairWithinTheCutoff) {
   for (int s : seen) EXPECT_EQ(s, 1);
 }
 
-// Each thread's halo end and partner reach bound its pairs, and are reached by one of them.
+// Each thread's halo end bounds its pairs' partners, and is reached by one of them.
 TEST(NeighborList, ThreadRangesBoundTheirPartners) {
   Particles p = testing::random_bed(400, 0.14, 11);
   NeighborList list(0.002, 3);
@@ -49,16 +49,15 @@ TEST(NeighborList, ThreadRangesBoundTheirPartners) {
   ASSERT_EQ(list.range_begin(0), 0u);
   ASSERT_EQ(list.range_end(2), p.size());
   for (int t = 0; t < 3; ++t) {
-    std::size_t farthest = 0, last = list.range_end(t);
+    std::size_t pairs = 0, last = list.range_end(t);
     for (std::size_t i = list.range_begin(t); i < list.range_end(t); ++i)
       for (auto k = list.begin(i); k < list.end(i); ++k) {
         ASSERT_EQ(list.owner[k], i);
         ASSERT_GT(list.partner[k], i);
-        farthest = std::max<std::size_t>(farthest, list.partner[k] - i);
         last = std::max<std::size_t>(last, list.partner[k] + 1);
+        ++pairs;
       }
-    EXPECT_GT(farthest, 0u) << "thread " << t << " has no pairs";
-    EXPECT_EQ(list.partner_reach(t), farthest) << "thread " << t;
+    EXPECT_GT(pairs, 0u) << "thread " << t << " has no pairs";
     EXPECT_EQ(list.touch_end(t), last) << "thread " << t;
   }
 }
