@@ -2,6 +2,7 @@
 // (Table 1 materials, Hertz-Mindlin with tangential history, e = 0.2, mu = 0.8, dt = 10 us, 15 mm
 // balls, 0.8 Nc):
 //   60L_fins         the paper's 60 L pot (Table 2: D 344 mm, L 690 mm, 3 fins 20 x 10 mm, 7870 balls)
+//   60L_fins_single  the same with the law in single precision (run.law_precision "single")
 //   60L_no_fins      the same pot without fins, through the specialised step (no fin code)
 //   60L_no_fins_general  the same through the general step (fin and swing code compiled in, unused)
 //   300L_rocking     the 300 L pot (D 590 mm, L 1185 mm, 3 fins 40 x 10 mm, 39120 balls), rocking
@@ -82,7 +83,9 @@ double screen_reach_from_env() {
 template <bool Fins, bool Rocking>
 struct Scene {
   using Walls = mill::PotWalls<Fins, Rocking>;
-  using Step = dem::Engine<Law, Walls, mill::ImpactLedger>;
+  template <class StepLaw = Law>
+  using StepWith = dem::Engine<StepLaw, Walls, mill::ImpactLedger>;
+  using Step = StepWith<>;
   dem::Particles particles;
   std::unique_ptr<Walls> walls;
   mill::ImpactLedger ledger{max_threads, mill::ImpactSpeed::full};
@@ -160,14 +163,14 @@ Scene<Fins, Rocking>& scene(const std::string& key, const SceneSpec& spec) {
   return *s;
 }
 
-template <bool Fins, bool Rocking>
+template <class StepLaw = Law, bool Fins, bool Rocking>
 void run_scene(benchmark::State& state, Scene<Fins, Rocking>& sc) {
   const int threads = static_cast<int>(state.range(0));
   const std::size_t before = heap_in_use();
   bench::reset_heap_peak();
   {
-    typename Scene<Fins, Rocking>::Step engine(sc.settings(threads), reference_contact(),
-                                               sc.particles, *sc.walls, sc.ledger);
+    typename Scene<Fins, Rocking>::template StepWith<StepLaw> engine(sc.settings(threads), reference_contact(),
+                                                                     sc.particles, *sc.walls, sc.ledger);
     engine.run(200);  // rebuild the list and the contacts' springs
     const long steps = std::max(50L, static_cast<long>(3e6 / static_cast<double>(sc.particles.size())));
     time_steps(state, engine, steps, sc.particles.size(), sc.bytes, before);
@@ -179,6 +182,9 @@ void run_scene(benchmark::State& state, Scene<Fins, Rocking>& sc) {
 }
 
 void bench_60L_fins(benchmark::State& st) { run_scene(st, scene<true, false>("60L_fins", paper_60L(true))); }
+void bench_60L_fins_single(benchmark::State& st) {
+  run_scene<dem::SinglePrecision<Law>>(st, scene<true, false>("60L_fins", paper_60L(true)));
+}
 void bench_60L_no_fins(benchmark::State& st) { run_scene(st, scene<false, false>("60L_no_fins", paper_60L(false))); }
 void bench_60L_no_fins_general(benchmark::State& st) { run_scene(st, scene<true, true>("60L_no_fins_general", paper_60L(false))); }
 void bench_300L_rocking(benchmark::State& st) { run_scene(st, scene<true, true>("300L", paper_300L_rocking())); }
@@ -191,6 +197,7 @@ void bench_scaling(benchmark::State& st) {
 
 // Arg: threads.
 BENCHMARK(bench_60L_fins)->Name("60L_fins")->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(bench_60L_fins_single)->Name("60L_fins_single")->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(bench_60L_no_fins)->Name("60L_no_fins")->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(bench_60L_no_fins_general)->Name("60L_no_fins_general")->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(bench_300L_rocking)->Name("300L_rocking")->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();

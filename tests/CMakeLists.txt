@@ -13,7 +13,7 @@ endfunction()
 
 millopt_add_test(dem_physics_test LABELS physics
   SOURCES dem/restitution_test.cpp dem/hertz_test.cpp dem/incline_test.cpp dem/conservation_test.cpp
-          dem/dissipation_test.cpp
+          dem/dissipation_test.cpp dem/single_precision_test.cpp
   LIBS millopt_dem)
 millopt_add_test(dem_engine_test LABELS engine
   SOURCES dem/contact_params_test.cpp dem/neighbor_list_test.cpp dem/candidate_pairs_test.cpp dem/determinism_test.cpp dem/input_checks_test.cpp

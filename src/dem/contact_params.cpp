@@ -15,6 +15,10 @@ const char* contact_law_name(ContactLaw law) {
   return "?";
 }
 
+const char* law_precision_name(LawPrecision precision) {
+  return precision == LawPrecision::single_precision ? "single" : "double";
+}
+
 namespace {
 void check_material(const ElasticMaterial& m) {
   if (!(m.youngs_modulus > 0.0) || !std::isfinite(m.youngs_modulus))

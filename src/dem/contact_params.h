@@ -16,6 +16,11 @@ enum class ContactLaw {
 };
 const char* contact_law_name(ContactLaw law);
 
+// The arithmetic of the contact law ("double" or "single", run.law_precision); see
+// SinglePrecision in contact_law.h.
+enum class LawPrecision { double_precision, single_precision };
+const char* law_precision_name(LawPrecision precision);
+
 struct ContactParams {
   // K_n = hertz_coefficient * sqrt(R*) (paper Eq. 3-7: 4/3 E*, with 1/(pi (delta_i + delta_j)) = E*).
   // Linear law: K_n in N/m. Hertz law: F_n = K_n delta^(3/2), K_n in N/m^1.5.

@@ -34,8 +34,10 @@ struct LawLanes {
     sx[h] = spring.x; sy[h] = spring.y; sz[h] = spring.z;
   }
 
+  // The law in its own arithmetic (Law::real); the lanes stay double.
   template <class Law>
   void run(const ContactParams& params, double dt) {
+    using R = typename Law::real;
     const ContactParams law = params;  // a local copy: its fields stay in registers
     // Plain pointers: gcc does not vectorise through the arrays of `this`.
     const double *__restrict in_nx = nx.data(), *__restrict in_ny = ny.data(), *__restrict in_nz = nz.data();
@@ -50,9 +52,10 @@ struct LawLanes {
     // ivdep, not omp simd: the latter gives `spring` per-lane storage that gcc then cannot vectorise.
 #pragma GCC ivdep
     for (std::size_t h = 0; h < n_lanes; ++h) {
-      Plain3 spring(io_sx[h], io_sy[h], io_sz[h]);
-      const ContactForce f = contact_force<Law>(law, Plain3(in_nx[h], in_ny[h], in_nz[h]), in_overlap[h],
-                                                Plain3(in_vx[h], in_vy[h], in_vz[h]), in_m[h], in_r[h], dt, spring);
+      Bare3<R> spring(R(io_sx[h]), R(io_sy[h]), R(io_sz[h]));
+      const ContactForce<R> f = contact_force<Law, R>(law, Bare3<R>(R(in_nx[h]), R(in_ny[h]), R(in_nz[h])), R(in_overlap[h]),
+                                                      Bare3<R>(R(in_vx[h]), R(in_vy[h]), R(in_vz[h])), R(in_m[h]), R(in_r[h]),
+                                                      R(dt), spring);
       io_sx[h] = spring.x; io_sy[h] = spring.y; io_sz[h] = spring.z;
       out_fx[h] = f.force.x; out_fy[h] = f.force.y; out_fz[h] = f.force.z;
       out_tx[h] = f.tangential.x; out_ty[h] = f.tangential.y; out_tz[h] = f.tangential.z;

@@ -169,7 +169,8 @@ void read_target_error(const JsonNode& r, mill::RunSettings& run) {
 
 void read_run(const JsonNode& r, MillScene& s) {
   r.expect_object({"time_step", "settle_time", "warmup_revolutions", "sample_revolutions", "seed", "threads",
-                   "impact_speed", "neighbour_skin", "target_relative_error", "convergence", "periodic_slice", "end_correction"});
+                   "impact_speed", "neighbour_skin", "target_relative_error", "convergence", "periodic_slice", "end_correction",
+                   "law_precision"});
   if (r.has("convergence") && !r.has("target_relative_error"))
     r.at("convergence").fail("run.convergence only together with run.target_relative_error");
   auto& run = s.run;
@@ -191,6 +192,9 @@ void read_run(const JsonNode& r, MillScene& s) {
   run.threads = static_cast<int>(integer_or(r, "threads", run.threads, "a thread count from 1 to 256", [](long v) { return v >= 1 && v <= 256; }));
   if (const auto i = r.find("impact_speed"))
     run.impact_speed = i->string({"full", "normal"}) == "full" ? mill::ImpactSpeed::full : mill::ImpactSpeed::normal;
+  if (const auto lp = r.find("law_precision"))
+    run.law_precision = lp->string({"double", "single"}) == "single" ? dem::LawPrecision::single_precision
+                                                                     : dem::LawPrecision::double_precision;
   const double radius = 0.5 * s.balls.diameter;
   run.neighbour_skin = number_or(r, "neighbour_skin", run.neighbour_skin, "a skin in m, >= 0 and <= the ball radius",
                                  [radius](double v) { return v >= 0 && v <= radius; });
@@ -297,6 +301,7 @@ nlohmann::json scene_to_json(const MillScene& s) {
                {"warmup_revolutions", s.run.warmup_revolutions}, {"sample_revolutions", s.run.sample_revolutions},
                {"seed", s.run.seed}, {"threads", s.run.threads},
                {"impact_speed", s.run.impact_speed == mill::ImpactSpeed::full ? "full" : "normal"},
+               {"law_precision", dem::law_precision_name(s.run.law_precision)},
                {"neighbour_skin", s.run.neighbour_skin}}}};
   if (s.run.periodic_slice > 0) out["run"]["periodic_slice"] = s.run.periodic_slice;
   if (s.run.end_correction) out["run"]["end_correction"] = true;

@@ -223,11 +223,17 @@ MillResult run_specialised(const MillScene& scene, const SnapshotSink& snapshots
 
 using Runner = MillResult (*)(const MillScene&, const SnapshotSink&);
 
-// The table of specialised steps: one instance per (law, fins, rocking), picked once per scene.
+// The table of specialised steps: one instance per (law, its precision, fins, rocking), picked
+// once per scene.
 template <class Law>
 Runner pick(bool fins, bool rocking) {
   if (fins) return rocking ? &run_specialised<Law, true, true> : &run_specialised<Law, true, false>;
   return rocking ? &run_specialised<Law, false, true> : &run_specialised<Law, false, false>;
+}
+template <class Law>
+Runner pick(dem::LawPrecision precision, bool fins, bool rocking) {
+  return precision == dem::LawPrecision::single_precision ? pick<dem::SinglePrecision<Law>>(fins, rocking)
+                                                           : pick<Law>(fins, rocking);
 }
 
 }  // namespace
@@ -258,8 +264,9 @@ MillResult run_mill(const MillScene& scene, const SnapshotSink& snapshots) {
   }
   const bool fins = scene.pot.fins.present();
   const bool rocking = scene.rocking.has_value() && scene.rocking->amplitude > 0.0;
-  const Runner runner = scene.law == dem::ContactLaw::linear_voigt ? pick<dem::LinearVoigt>(fins, rocking)
-                                                                    : pick<dem::HertzMindlin>(fins, rocking);
+  const dem::LawPrecision precision = scene.run.law_precision;
+  const Runner runner = scene.law == dem::ContactLaw::linear_voigt ? pick<dem::LinearVoigt>(precision, fins, rocking)
+                                                                    : pick<dem::HertzMindlin>(precision, fins, rocking);
   MillResult r = runner(scene, snapshots);
   r.simulated_balls = scene.balls.count;
   return r;

@@ -39,6 +39,8 @@ struct RunSettings {
   // speed, the re-contacts of balls sliding along a wall or a fin ("chatter") count their sliding
   // speed as impact speed and dominate E_W (see README).
   ImpactSpeed impact_speed = ImpactSpeed::normal;
+  // The contact law's arithmetic; the state and every sum stay double (contact_law.h).
+  dem::LawPrecision law_precision = dem::LawPrecision::double_precision;
   double neighbour_skin = 0.0;      // [m]; 0 = 0.4 x ball radius
   // > 0: simulate a periodic axial slice of this length [m] instead of the whole pot (tumbling
   // mills only): the slice holds its share of the balls and powder, has no end plates, and the

@@ -60,6 +60,9 @@ TEST(Conservation, EnergyWithoutDampingOrFriction) {
   check_energy<LinearVoigt>(1e-6, 5e-4);
   check_energy<HertzMindlin>(2e-6, 2e-3);
   check_energy<HertzMindlin>(1e-6, 5e-4);
+  // The law in single precision: its rounding adds no drift that these tolerances see.
+  check_energy<SinglePrecision<LinearVoigt>>(1e-6, 5e-4);
+  check_energy<SinglePrecision<HertzMindlin>>(1e-6, 5e-4);
 }
 
 template <class Law>
@@ -99,6 +102,7 @@ void check_momentum() {
 TEST(Conservation, MomentumInPairCollisions) {
   check_momentum<LinearVoigt>();
   check_momentum<HertzMindlin>();
+  check_momentum<SinglePrecision<HertzMindlin>>();  // both balls get the same float force
 }
 
 }  // namespace

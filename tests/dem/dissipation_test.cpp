@@ -58,6 +58,7 @@ struct Case {
   bool hertz;
   bool wall;
   double angle;  // [rad] from the normal
+  bool single = false;  // the law in single precision
 };
 
 class Dissipation : public ::testing::TestWithParam<Case> {};
@@ -68,7 +69,10 @@ TEST_P(Dissipation, TallyMatchesTheKineticEnergyLost) {
   const ContactParams c = make_contact_params(table1_material(), table1_material(), 0.4, zeta);
   // Contact time scale: the linear law's undamped half period, ~45 us for 15 mm balls.
   for (double dt : {4e-6, 1e-6, 2.5e-7}) {
-    const Loss l = k.hertz ? impact_loss<HertzMindlin>(c, dt, k.wall, k.angle) : impact_loss<LinearVoigt>(c, dt, k.wall, k.angle);
+    const Loss l = k.single ? (k.hertz ? impact_loss<SinglePrecision<HertzMindlin>>(c, dt, k.wall, k.angle)
+                                       : impact_loss<SinglePrecision<LinearVoigt>>(c, dt, k.wall, k.angle))
+                            : (k.hertz ? impact_loss<HertzMindlin>(c, dt, k.wall, k.angle)
+                                       : impact_loss<LinearVoigt>(c, dt, k.wall, k.angle));
     ASSERT_GT(l.kinetic, 0.05 * 0.25 * 4.0 / 3 * M_PI * std::pow(ball_radius, 3) * table1_density) << "an impact happened";
     // Measured: within 1.5 % at 4 us, 0.1 % at 1 us, 6e-5 at 0.25 us (second order).
     const double tolerance = dt > 2e-6 ? 0.02 : dt > 5e-7 ? 2e-3 : 2e-4;
@@ -78,10 +82,11 @@ TEST_P(Dissipation, TallyMatchesTheKineticEnergyLost) {
 
 INSTANTIATE_TEST_SUITE_P(Impacts, Dissipation,
                          ::testing::Values(Case{false, false, 0.0}, Case{false, true, 0.0}, Case{false, false, 0.8},
-                                           Case{false, true, 0.8}, Case{true, false, 0.0}, Case{true, true, 0.8}),
+                                           Case{false, true, 0.8}, Case{true, false, 0.0}, Case{true, true, 0.8},
+                                           Case{false, false, 0.8, true}, Case{true, true, 0.8, true}),
                          [](const ::testing::TestParamInfo<Case>& i) {
                            return std::string(i.param.hertz ? "hertz_" : "voigt_") + (i.param.wall ? "wall_" : "pair_") +
-                                  (i.param.angle > 0 ? "oblique" : "head_on");
+                                  (i.param.angle > 0 ? "oblique" : "head_on") + (i.param.single ? "_single" : "");
                          });
 
 }  // namespace

@@ -8,7 +8,8 @@ namespace {
 using testing::impact;
 
 // Hertz: m* v^2 / 2 = 2/5 K delta_max^(5/2), t_c = 2.9432 delta_max / v (Johnson, Contact Mechanics, 11.2)
-TEST(Hertz, PeakOverlapAndDurationMatchTheory) {
+template <class Law>
+void check_peak_overlap_and_duration() {
   const ContactParams params = make_contact_params(testing::table1_material(), testing::table1_material(), 0.0, 0.0);
   const double m = 4.0 / 3.0 * M_PI * std::pow(testing::ball_radius, 3) * testing::table1_density;
   for (bool wall : {false, true}) {
@@ -18,13 +19,18 @@ TEST(Hertz, PeakOverlapAndDurationMatchTheory) {
       const double delta_max = std::pow(5.0 * m_eff * v * v / (4.0 * K), 0.4);
       const double t_c = 2.9432 * delta_max / v;
       for (double steps : {50.0, 400.0}) {
-        const auto r = impact<HertzMindlin>(params, v, t_c / steps, wall);
+        const auto r = impact<Law>(params, v, t_c / steps, wall);
         EXPECT_NEAR(r.max_overlap / delta_max, 1.0, 2.0 / steps) << "v " << v << " wall " << wall;
         EXPECT_NEAR(r.contact_time / t_c, 1.0, 2.0 / steps) << "v " << v << " wall " << wall;
         EXPECT_NEAR(r.restitution, 1.0, 1e-3) << "elastic impact";
       }
     }
   }
+}
+
+TEST(Hertz, PeakOverlapAndDurationMatchTheory) { check_peak_overlap_and_duration<HertzMindlin>(); }
+TEST(Hertz, PeakOverlapAndDurationMatchTheorySinglePrecision) {
+  check_peak_overlap_and_duration<SinglePrecision<HertzMindlin>>();
 }
 
 TEST(Hertz, LinearLawDurationIsHalfPeriod) {

@@ -77,5 +77,10 @@ TEST(Incline, HertzMindlinTwoTimeSteps) {
   check_incline<HertzMindlin>(2.5e-6);
 }
 
+TEST(Incline, SinglePrecisionLaws) {
+  check_incline<SinglePrecision<LinearVoigt>>(1e-5);
+  check_incline<SinglePrecision<HertzMindlin>>(1e-5);
+}
+
 }  // namespace
 }  // namespace millopt::dem

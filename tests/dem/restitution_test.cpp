@@ -62,20 +62,29 @@ INSTANTIATE_TEST_SUITE_P(Zeta, LinearRestitution,
                                   std::to_string(static_cast<int>(param_info.param.zeta * 100));
                          });
 
-TEST(Restitution, RequestedRestitutionIsReproduced) {
+template <template <class> class Precision>
+void check_requested_restitution() {
+  using Voigt = Precision<LinearVoigt>;
+  using Hertz = Precision<HertzMindlin>;
   for (double e : {0.2, 0.5, 0.9}) {
     for (bool wall : {false, true}) {
       const double zl = damping_ratio_for_restitution(ContactLaw::linear_voigt, e);
       const ContactParams pl = make_contact_params(table1_material(), table1_material(), 0.8, zl);
-      EXPECT_NEAR(impact<LinearVoigt>(pl, 1.0, 2e-7, wall).restitution, e, 0.01) << "voigt e=" << e;
+      EXPECT_NEAR(impact<Voigt>(pl, 1.0, 2e-7, wall).restitution, e, 0.01) << "voigt e=" << e;
       const double zh = damping_ratio_for_restitution(ContactLaw::hertz_mindlin, e);
       const ContactParams ph = make_contact_params(table1_material(), table1_material(), 0.8, zh);
       // Hertz damping scales so that e does not depend on the impact speed.
       for (double v : {0.2, 3.0})
-        EXPECT_NEAR(impact<HertzMindlin>(ph, v, 2e-7, wall).restitution, e, 0.01) << "hertz e=" << e << " v=" << v;
+        EXPECT_NEAR(impact<Hertz>(ph, v, 2e-7, wall).restitution, e, 0.01) << "hertz e=" << e << " v=" << v;
     }
   }
 }
+
+template <class Law>
+using DoublePrecision = Law;
+
+TEST(Restitution, RequestedRestitutionIsReproduced) { check_requested_restitution<DoublePrecision>(); }
+TEST(Restitution, RequestedRestitutionIsReproducedSinglePrecision) { check_requested_restitution<SinglePrecision>(); }
 
 }  // namespace
 }  // namespace millopt::dem
