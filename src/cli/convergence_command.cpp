@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <span>
 #include <sstream>
 
@@ -36,12 +37,12 @@ constexpr double target_errors[] = {0.01, 0.02, 0.05, 0.1};
 std::string csv(const std::vector<mill::Rung>& rungs) {
   std::ostringstream o;
   o.precision(10);
-  o << "axis,time_step_s,time_step_factor,periodic_slice_m,warmup_revolutions,sample_revolutions,specific_impact_energy_J_per_kg_s,"
+  o << "axis,time_step_s,time_step_factor,periodic_slice_m,law_precision,warmup_revolutions,sample_revolutions,specific_impact_energy_J_per_kg_s,"
        "specific_impact_energy_stderr,power_W,power_stderr,wall_time_s,energy_deviation,power_deviation,"
        "energy_relative_error,power_relative_error,reference\n";
   for (const auto& g : rungs)
     o << g.axis << ',' << g.time_step << ',' << g.time_step_factor << ',' << g.periodic_slice << ','
-      << g.warmup_revolutions << ',' << g.sample_revolutions << ',' << g.specific_impact_energy.mean << ',' << g.specific_impact_energy.stderr_ << ','
+      << dem::law_precision_name(g.law_precision) << ',' << g.warmup_revolutions << ',' << g.sample_revolutions << ',' << g.specific_impact_energy.mean << ',' << g.specific_impact_energy.stderr_ << ','
       << g.power.mean << ',' << g.power.stderr_ << ',' << g.wall_time << ',' << g.energy_deviation << ','
       << g.power_deviation << ',' << g.energy_relative_error << ',' << g.power_relative_error << ','
       << (g.reference ? 1 : 0) << '\n';
@@ -53,21 +54,23 @@ std::string markdown(const std::string& scene_file, const mill::MillScene& scene
   std::ostringstream o;
   char line[512];
   o << "# Error against run time: " << scene_file << "\n\n";
-  if (!complete) o << "**Partial: the slice and time-step runs have not finished.**\n\n";
+  if (!complete) o << "**Partial: the slice, precision and time-step runs have not finished.**\n\n";
   std::snprintf(line, sizeof line, "%d balls, %.1f rpm, %d thread(s); millopt %s (%s).\n\n", scene.balls.count,
                 scene.speed_rpm, scene.run.threads, build_info::version, build_info::git_describe);
   o << line;
   o << "Deviation: from the reference rung of the same axis (sampling: 2 warm-up + 8 sampled revolutions at the auto "
-       "step; time step: auto/4; slice: the whole pot at 1 warm-up + 2 samples, auto step). Relative error: the larger of |deviation| and the standard error, over the "
+       "step; time step: auto/4; slice: the whole pot at 1 warm-up + 2 samples, auto step; law precision: the law in "
+       "double at 1 warm-up + 2 samples, auto step). Relative error: the larger of |deviation| and the standard error, over the "
        "reference value. One sampled revolution has no standard error. Wall time: stepping only, settling included; "
        "sampling rungs are cut from one run and cost the settling plus the revolutions they use.\n\n";
   o << (plotted ? "![error against wall time](error_vs_wall_time.png)\n\n" : "*(gnuplot not available: plot omitted)*\n\n");
-  o << "| axis | dt [us] | slice [mm] | warm-up | samples | E_W [J/(kg s)] | dev. | power [W] | dev. | rel. error E_W | rel. error power | wall [s] |\n"
-       "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  o << "| axis | dt [us] | slice [mm] | law | warm-up | samples | E_W [J/(kg s)] | dev. | power [W] | dev. | rel. error E_W | rel. error power | wall [s] |\n"
+       "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& g : rungs) {
     const std::string slice = g.periodic_slice > 0 ? std::to_string(static_cast<int>(std::lround(g.periodic_slice * 1e3))) : "whole";
-    std::snprintf(line, sizeof line, "| %s%s | %.3g | %s | %d | %d | %.4g +- %.2g | %+.3g | %.4g +- %.2g | %+.3g | %.2f %% | %.2f %% | %.0f |\n",
-                  g.axis.c_str(), g.reference ? " (ref.)" : "", g.time_step * 1e6, slice.c_str(), g.warmup_revolutions,
+    std::snprintf(line, sizeof line, "| %s%s | %.3g | %s | %s | %d | %d | %.4g +- %.2g | %+.3g | %.4g +- %.2g | %+.3g | %.2f %% | %.2f %% | %.0f |\n",
+                  g.axis.c_str(), g.reference ? " (ref.)" : "", g.time_step * 1e6, slice.c_str(),
+                  dem::law_precision_name(g.law_precision), g.warmup_revolutions,
                   g.sample_revolutions, g.specific_impact_energy.mean, g.specific_impact_energy.stderr_, g.energy_deviation,
                   g.power.mean, g.power.stderr_, g.power_deviation, 100 * g.energy_relative_error,
                   100 * g.power_relative_error, g.wall_time);
@@ -75,22 +78,22 @@ std::string markdown(const std::string& scene_file, const mill::MillScene& scene
   }
   if (complete) {
     o << "\n## Cheapest fidelity by target error (`run.target_relative_error`)\n\n"
-         "| target | dt factor | slice [mm] | warm-up | samples | predicted error | predicted wall [s] |\n|---|---|---|---|---|---|---|\n";
+         "| target | dt factor | slice [mm] | law | warm-up | samples | predicted error | predicted wall [s] |\n|---|---|---|---|---|---|---|---|\n";
     for (double t : target_errors) {
       const auto f = mill::cheapest_meeting(rungs, t);
       if (!f) {
-        std::snprintf(line, sizeof line, "| %.0f %% | none of the rungs meets it | | | | | |\n", 100 * t);
+        std::snprintf(line, sizeof line, "| %.0f %% | none of the rungs meets it | | | | | | |\n", 100 * t);
       } else {
-        std::snprintf(line, sizeof line, "| %.0f %% | %.3g | %s | %d | %d | %.2f %% | %.0f |\n", 100 * t, f->time_step_factor,
+        std::snprintf(line, sizeof line, "| %.0f %% | %.3g | %s | %s | %d | %d | %.2f %% | %.0f |\n", 100 * t, f->time_step_factor,
                       f->periodic_slice > 0 ? std::to_string(std::lround(f->periodic_slice * 1e3)).c_str() : "whole",
-                      f->warmup_revolutions, f->sample_revolutions, 100 * f->relative_error, f->wall_time);
+                      dem::law_precision_name(f->law_precision), f->warmup_revolutions, f->sample_revolutions, 100 * f->relative_error, f->wall_time);
       }
       o << line;
     }
   }
   o << "\nSlices: periodic along the axis, no end plates; they hold their share of the balls and powder, and "
-       "their power is scaled to the whole pot (README, run.periodic_slice). Single precision is not implemented; "
-       "the ladder has no rung for it.\n";
+       "their power is scaled to the whole pot (README, run.periodic_slice). Law precision: the contact law's arithmetic "
+       "(README, run.law_precision); a single pair of runs, so its deviation is mostly the two runs' own scatter.\n";
   return o.str();
 }
 
@@ -103,7 +106,7 @@ void write_outputs(const ConvergenceOptions& o, const mill::MillScene& scene, co
     if (complete && f)
       choices.push_back({{"target_relative_error", t}, {"time_step_factor", f->time_step_factor},
                          {"warmup_revolutions", f->warmup_revolutions}, {"sample_revolutions", f->sample_revolutions},
-                         {"periodic_slice", f->periodic_slice},
+                         {"periodic_slice", f->periodic_slice}, {"law_precision", dem::law_precision_name(f->law_precision)},
                          {"relative_error", f->relative_error}, {"wall_time", f->wall_time}});
   }
   io::write_file_atomically(o.out_dir + "/convergence.csv", csv(rungs));
@@ -132,23 +135,35 @@ int convergence(ConvergenceOptions o) {
     std::fflush(stdout);
     const mill::MillResult sampling = mill::run_mill(mill::sampling_run_scene(scene, auto_dt));
     std::vector<std::pair<double, mill::MillResult>> step_runs;
-    write_outputs(o, scene, mill::ladder(sampling, auto_dt, step_runs), false);
+    write_outputs(o, scene, mill::ladder(sampling, auto_dt, step_runs, {}, scene.run.law_precision), false);
     const std::span<const double> finer(mill::ladder_time_step_factors + 1, std::size(mill::ladder_time_step_factors) - 1);
     const std::vector<double> slices = mill::ladder_slices(scene);
     std::vector<std::pair<double, mill::MillResult>> slice_runs;
-    const auto all_done = [&] { return step_runs.size() == finer.size() && slice_runs.size() == slices.size(); };
-    // The slices first: they are the cheap runs.
+    std::optional<mill::MillResult> precision_run;
+    const auto all_done = [&] {
+      return step_runs.size() == finer.size() && slice_runs.size() == slices.size() && precision_run.has_value();
+    };
+    const auto write = [&] {
+      write_outputs(o, scene, mill::ladder(sampling, auto_dt, step_runs, slice_runs, scene.run.law_precision,
+                                           precision_run ? &*precision_run : nullptr), all_done());
+    };
+    // The slices and the other precision first: they are the cheap runs.
     for (double length : slices) {
       std::printf("periodic slice run, %.3g m ...\n", length);
       std::fflush(stdout);
       slice_runs.emplace_back(length, mill::run_mill(mill::slice_run_scene(scene, auto_dt, length)));
-      write_outputs(o, scene, mill::ladder(sampling, auto_dt, step_runs, slice_runs), all_done());
+      write();
     }
+    const mill::MillScene other = mill::precision_run_scene(scene, auto_dt);
+    std::printf("contact law in %s precision ...\n", dem::law_precision_name(other.run.law_precision));
+    std::fflush(stdout);
+    precision_run = mill::run_mill(other);
+    write();
     for (double f : finer) {  // the auto rung itself is cut from the sampling run
       std::printf("time-step run at %.3g s ...\n", f * auto_dt);
       std::fflush(stdout);
       step_runs.emplace_back(f * auto_dt, mill::run_mill(mill::time_step_run_scene(scene, f * auto_dt)));
-      write_outputs(o, scene, mill::ladder(sampling, auto_dt, step_runs, slice_runs), all_done());
+      write();
     }
   } catch (const mill::ChargeDoesNotFit& e) {
     std::cerr << "millopt convergence: invalid scene: " << o.scene_file << ": /balls: " << e.what() << '\n';

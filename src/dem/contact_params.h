@@ -20,6 +20,9 @@ const char* contact_law_name(ContactLaw law);
 // SinglePrecision in contact_law.h.
 enum class LawPrecision { double_precision, single_precision };
 const char* law_precision_name(LawPrecision precision);
+inline LawPrecision other_precision(LawPrecision p) {
+  return p == LawPrecision::single_precision ? LawPrecision::double_precision : LawPrecision::single_precision;
+}
 
 struct ContactParams {
   // K_n = hertz_coefficient * sqrt(R*) (paper Eq. 3-7: 4/3 E*, with 1/(pi (delta_i + delta_j)) = E*).

@@ -2,6 +2,8 @@
 
 #include <string>
 
+#include "io/scene_json.h"
+
 namespace millopt::io {
 
 nlohmann::json rungs_json(const std::vector<mill::Rung>& rungs) {
@@ -14,7 +16,7 @@ nlohmann::json rungs_json(const std::vector<mill::Rung>& rungs) {
                  {"power_stderr", g.power.stderr_}, {"wall_time", g.wall_time}, {"energy_deviation", g.energy_deviation},
                  {"power_deviation", g.power_deviation}, {"energy_relative_error", g.energy_relative_error},
                  {"power_relative_error", g.power_relative_error}, {"reference", g.reference},
-                 {"periodic_slice", g.periodic_slice}});
+                 {"periodic_slice", g.periodic_slice}, {"law_precision", dem::law_precision_name(g.law_precision)}});
   return a;
 }
 
@@ -37,6 +39,8 @@ std::vector<mill::Rung> read_rungs(const JsonNode& rungs) {
     rung.power_relative_error = j.at("power_relative_error").get<double>();
     rung.reference = j.at("reference").get<bool>();
     rung.periodic_slice = j.value("periodic_slice", 0.0);  // tables written before the slice axis have none
+    // Tables written before the precision axis ran the law in double.
+    if (const auto lp = g.find("law_precision")) rung.law_precision = read_law_precision(*lp);
     out.push_back(rung);
   } catch (const nlohmann::json::exception& e) {
     g.fail(std::string("a rung as millopt convergence writes it (") + e.what() + ")");

@@ -143,7 +143,7 @@ namespace {
 void read_target_error(const JsonNode& r, mill::RunSettings& run) {
   const JsonNode target = r.at("target_relative_error");
   const double wanted = target.number("a relative error from 0.001 to 0.5", [](double v) { return v >= 0.001 && v <= 0.5; });
-  for (const char* key : {"time_step", "warmup_revolutions", "sample_revolutions"})
+  for (const char* key : {"time_step", "warmup_revolutions", "sample_revolutions", "law_precision"})
     if (const auto k = r.find(key)) k->fail(std::string("no ") + key + ": run.target_relative_error picks it");
   const JsonNode where = r.at("convergence");
   if (!where.raw().is_string()) where.fail("the path of a convergence.json written by millopt convergence");
@@ -163,9 +163,14 @@ void read_target_error(const JsonNode& r, mill::RunSettings& run) {
   run.warmup_revolutions = f->warmup_revolutions;
   run.sample_revolutions = f->sample_revolutions;
   run.periodic_slice = f->periodic_slice;
+  run.law_precision = f->law_precision;
 }
 
 }  // namespace
+
+dem::LawPrecision read_law_precision(const JsonNode& n) {
+  return n.string({"double", "single"}) == "single" ? dem::LawPrecision::single_precision : dem::LawPrecision::double_precision;
+}
 
 void read_run(const JsonNode& r, MillScene& s) {
   r.expect_object({"time_step", "settle_time", "warmup_revolutions", "sample_revolutions", "seed", "threads",
@@ -192,9 +197,7 @@ void read_run(const JsonNode& r, MillScene& s) {
   run.threads = static_cast<int>(integer_or(r, "threads", run.threads, "a thread count from 1 to 256", [](long v) { return v >= 1 && v <= 256; }));
   if (const auto i = r.find("impact_speed"))
     run.impact_speed = i->string({"full", "normal"}) == "full" ? mill::ImpactSpeed::full : mill::ImpactSpeed::normal;
-  if (const auto lp = r.find("law_precision"))
-    run.law_precision = lp->string({"double", "single"}) == "single" ? dem::LawPrecision::single_precision
-                                                                     : dem::LawPrecision::double_precision;
+  if (const auto lp = r.find("law_precision")) run.law_precision = read_law_precision(*lp);
   const double radius = 0.5 * s.balls.diameter;
   run.neighbour_skin = number_or(r, "neighbour_skin", run.neighbour_skin, "a skin in m, >= 0 and <= the ball radius",
                                  [radius](double v) { return v >= 0 && v <= radius; });

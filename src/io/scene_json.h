@@ -26,6 +26,7 @@ double read_friction(const JsonNode& n, double fallback);
 mill::Rocking read_rocking(const JsonNode& n);
 void read_contact(const JsonNode& c, mill::MillScene& s);
 void read_run(const JsonNode& r, mill::MillScene& s);  // needs s.balls.diameter for the skin bound
+dem::LawPrecision read_law_precision(const JsonNode& n);  // "double" or "single"
 void apply_time_step_policy(const JsonNode& scene_node, mill::MillScene& s, const SceneOptions& options);
 
 // The fully resolved scene (defaults filled in, fill turned into a count, speed in rpm), in the

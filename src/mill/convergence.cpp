@@ -72,6 +72,13 @@ MillScene slice_run_scene(MillScene s, double auto_time_step, double slice) {
   return s;
 }
 
+MillScene precision_run_scene(MillScene s, double auto_time_step) {
+  const double slice = s.run.periodic_slice;  // the scene's own: this axis varies the precision alone
+  s = slice_run_scene(std::move(s), auto_time_step, slice);
+  s.run.law_precision = other_precision(s.run.law_precision);
+  return s;
+}
+
 MillScene time_step_run_scene(MillScene s, double time_step) {
   s.run.time_step = time_step;
   s.run.time_step_auto = false;
@@ -84,7 +91,8 @@ MillScene time_step_run_scene(MillScene s, double time_step) {
 
 std::vector<Rung> ladder(const MillResult& sampling, double auto_dt,
                          const std::vector<std::pair<double, MillResult>>& time_step_runs,
-                         const std::vector<std::pair<double, MillResult>>& slice_runs) {
+                         const std::vector<std::pair<double, MillResult>>& slice_runs, dem::LawPrecision precision,
+                         const MillResult* precision_run) {
   std::vector<Rung> sampled;
   for (int w : ladder_warmups)
     for (int n : ladder_samples) sampled.push_back(cut(sampling, w, n, static_cast<std::size_t>(w), auto_dt, 1.0, "sampling"));
@@ -110,6 +118,18 @@ std::vector<Rung> ladder(const MillResult& sampling, double auto_dt,
     deviations(slices, slices.front());
     sampled.insert(sampled.end(), slices.begin(), slices.end());
   }
+  for (Rung& g : sampled) g.law_precision = precision;
+
+  if (precision_run) {
+    std::vector<Rung> precisions{cut(sampling, 1, 2, 1, auto_dt, 1.0, "law_precision"),
+                                 cut(*precision_run, 1, 2, 0, auto_dt, 1.0, "law_precision")};
+    precisions[0].law_precision = precision;
+    precisions[1].law_precision = other_precision(precision);
+    Rung& in_double = precisions[precision == dem::LawPrecision::double_precision ? 0 : 1];
+    in_double.reference = true;
+    deviations(precisions, Rung(in_double));
+    sampled.insert(sampled.end(), precisions.begin(), precisions.end());
+  }
   return sampled;
 }
 
@@ -129,18 +149,31 @@ std::optional<Fidelity> cheapest_meeting(const std::vector<Rung>& rungs, double 
   for (const Rung& g : rungs)
     if (g.axis == "slice" && !g.reference && whole != rungs.end() && whole->wall_time > 0)
       slices.emplace_back(g.periodic_slice, deviation_error(g), g.wall_time / whole->wall_time);
+  // The precision axis: (precision, error, cost relative to the other rungs' precision); that
+  // precision alone when absent.
+  const dem::LawPrecision own = rungs.empty() ? dem::LawPrecision::double_precision : rungs.front().law_precision;
+  std::vector<std::tuple<dem::LawPrecision, double, double>> precisions{{own, 0.0, 1.0}};
+  const auto base = std::find_if(rungs.begin(), rungs.end(),
+                                 [own](const Rung& g) { return g.axis == "law_precision" && g.law_precision == own; });
+  if (base != rungs.end() && base->wall_time > 0) {
+    precisions.clear();
+    for (const Rung& g : rungs)
+      if (g.axis == "law_precision") precisions.emplace_back(g.law_precision, deviation_error(g), g.wall_time / base->wall_time);
+  }
   std::optional<Fidelity> best;
   for (const Rung& dt : rungs) {
     if (dt.axis != "time_step") continue;
-    for (const auto& [slice, e_slice, cost] : slices)
-      for (const Rung& s : rungs) {
-        if (s.axis != "sampling" || s.sample_revolutions < 2) continue;
-        const Fidelity f{dt.time_step_factor, slice, s.warmup_revolutions, s.sample_revolutions,
-                         std::sqrt(s.relative_error() * s.relative_error() + deviation_error(dt) * deviation_error(dt) +
-                                   e_slice * e_slice),
-                         s.wall_time / dt.time_step_factor * cost};
-        if (f.relative_error <= target && (!best || f.wall_time < best->wall_time)) best = f;
-      }
+    for (const auto& [slice, e_slice, slice_cost] : slices)
+      for (const auto& [precision, e_precision, precision_cost] : precisions)
+        for (const Rung& s : rungs) {
+          if (s.axis != "sampling" || s.sample_revolutions < 2) continue;
+          const double e_dt = deviation_error(dt);
+          const Fidelity f{dt.time_step_factor, slice, precision, s.warmup_revolutions, s.sample_revolutions,
+                           std::sqrt(s.relative_error() * s.relative_error() + e_dt * e_dt + e_slice * e_slice +
+                                     e_precision * e_precision),
+                           s.wall_time / dt.time_step_factor * slice_cost * precision_cost};
+          if (f.relative_error <= target && (!best || f.wall_time < best->wall_time)) best = f;
+        }
   }
   return best;
 }

@@ -9,7 +9,9 @@
 // at auto/2 and auto/4 (1 warm-up, 2 samples) give the time-step axis, whose reference is auto/4.
 // For a tumbling mill, runs of periodic axial slices (8 and 16 ball diameters where the pot is
 // longer; auto step, 1 warm-up, 2 samples) give the slice axis, whose reference is the whole pot
-// at the same fidelity (cut from the sampling run).
+// at the same fidelity (cut from the sampling run). A run with the contact law in the other
+// precision (run.law_precision; auto step, 1 warm-up, 2 samples) gives the precision axis, whose
+// reference is the law in double. Every other rung runs the scene's own precision.
 #include <optional>
 #include <string>
 #include <vector>
@@ -20,12 +22,13 @@
 namespace millopt::mill {
 
 struct Rung {
-  std::string axis;            // "sampling", "time_step" or "slice"
+  std::string axis;            // "sampling", "time_step", "slice" or "law_precision"
   double time_step = 0;        // [s]
   double time_step_factor = 1; // of the scene's "auto" step
   int warmup_revolutions = 0;
   int sample_revolutions = 0;
   double periodic_slice = 0;   // [m]; 0: the whole pot
+  dem::LawPrecision law_precision = dem::LawPrecision::double_precision;
   Estimate specific_impact_energy;  // stderr 0 with one batch: not estimable
   Estimate power;
   double wall_time = 0;        // [s], stepping
@@ -50,21 +53,28 @@ std::vector<double> ladder_slices(const MillScene& scene);
 MillScene sampling_run_scene(MillScene scene, double auto_time_step);
 MillScene time_step_run_scene(MillScene scene, double time_step);
 MillScene slice_run_scene(MillScene scene, double auto_time_step, double slice);
+// The precision axis' run: the law in the precision other than the scene's.
+MillScene precision_run_scene(MillScene scene, double auto_time_step);
 
 // Rungs cut from the sampling run, and the time-step rungs (the auto one cut from the sampling
-// run with 1 warm-up and 2 samples), with deviations filled in.
+// run with 1 warm-up and 2 samples), with deviations filled in. `precision`: the scene's, that of
+// every run but `precision_run` (the other one; absent: no precision axis).
 std::vector<Rung> ladder(const MillResult& sampling, double auto_time_step,
                          const std::vector<std::pair<double, MillResult>>& time_step_runs,
-                         const std::vector<std::pair<double, MillResult>>& slice_runs = {});
+                         const std::vector<std::pair<double, MillResult>>& slice_runs = {},
+                         dem::LawPrecision precision = dem::LawPrecision::double_precision,
+                         const MillResult* precision_run = nullptr);
 
 // A fidelity picked by target error: the time-step factor from the time-step axis, the slice
-// from the slice axis (the whole pot when the table has none) and the warm-up and samples from
-// the sampling axis, their relative errors combined in quadrature, the cost the sampling rung's
-// wall time over the factor times the slice's share of the whole pot's wall time. Rungs with one
-// sample (no standard error) are not chosen.
+// from the slice axis (the whole pot when the table has none), the law's precision from the
+// precision axis (the precision of the table's other rungs when it has none) and the warm-up and
+// samples from the sampling axis, their relative errors combined in quadrature, the cost the
+// sampling rung's wall time over the factor times the slice's and the precision's shares of the
+// wall time. Rungs with one sample (no standard error) are not chosen.
 struct Fidelity {
   double time_step_factor = 1;
   double periodic_slice = 0;  // [m]; 0: the whole pot
+  dem::LawPrecision law_precision = dem::LawPrecision::double_precision;
   int warmup_revolutions = 0, sample_revolutions = 0;
   double relative_error = 0;  // predicted, E_W and power
   double wall_time = 0;       // predicted [s]

@@ -132,7 +132,7 @@ io::PlotSpec error_against_wall_time(const std::vector<mill::Rung>& rungs) {
   spec.log_x = spec.log_y = true;
   // One pair of series (E_W, power) per axis of the ladder, in the ladder's order.
   const std::pair<const char*, const char*> axes[] = {{"sampling", "sampling axis"}, {"time_step", "time-step axis"},
-                                                      {"slice", "slice axis"}};
+                                                      {"slice", "slice axis"}, {"law_precision", "law-precision axis"}};
   for (const auto& [axis, label] : axes) {
     io::Series ew = io::point_series(std::string("E_W, ") + label), pw = io::point_series(std::string("power, ") + label);
     for (const auto& g : rungs) {

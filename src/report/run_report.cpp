@@ -336,7 +336,10 @@ ReportResult convergence_report(const std::string& dir, ReportDocument& doc, Fig
   if (c.contains("note")) doc.paragraph(c["note"].get<std::string>());
   std::vector<std::vector<std::string>> rows;
   for (const auto& g : c["rungs"]) {
-    rows.push_back({g["axis"].get<std::string>(), number(num(g, "time_step") * 1e6, 3), number(num(g, "warmup_revolutions"), 3),
+    const double slice = g.value("periodic_slice", 0.0);
+    rows.push_back({g["axis"].get<std::string>(), number(num(g, "time_step") * 1e6, 3),
+                    slice > 0 ? number(slice * 1e3, 3) : "whole", g.value("law_precision", "double"),
+                    number(num(g, "warmup_revolutions"), 3),
                     number(num(g, "sample_revolutions"), 3),
                     value_pm(num(g, "specific_impact_energy"), num(g, "specific_impact_energy_stderr")),
                     value_pm(num(g, "power"), num(g, "power_stderr")), number(num(g, "energy_relative_error"), 2),
@@ -346,7 +349,7 @@ ReportResult convergence_report(const std::string& dir, ReportDocument& doc, Fig
   const auto rungs = io::read_rungs(io::JsonNode::parse(c["rungs"].dump(), dir + "/convergence.json"));
   doc.figure(fig.draw("error_vs_wall_time", error_against_wall_time(rungs)), "Relative error of E_W and power against the wall time of each rung");
   doc.heading("The ladder");
-  doc.table({"axis", "dt [us]", "warm-up [rev]", "sampled [rev]", "E_W [J/(kg s)]", "power [W]", "E_W error", "power error",
+  doc.table({"axis", "dt [us]", "slice [mm]", "law", "warm-up [rev]", "sampled [rev]", "E_W [J/(kg s)]", "power [W]", "E_W error", "power error",
              "wall time [s]", ""},
             rows);
   doc.heading("Cheapest rung by target error (run.target_relative_error)");

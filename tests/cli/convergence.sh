@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # millopt convergence on a tiny scene: every output, a full ladder (with one periodic slice: the
-# pot is just longer than 8 ball diameters), a fidelity per target.
+# pot is just longer than 8 ball diameters, and the law in single precision), a fidelity per target.
 set -uo pipefail
 millopt=$1
 source "$(dirname "$0")/check.sh"
@@ -17,8 +17,9 @@ check "convergence exits 0 (got $rc: $(tail -2 "$work/log"))" '[[ $rc -eq 0 ]]'
 for f in convergence.csv convergence.md convergence.json; do
   check "$f written" "[[ -s $work/out/$f ]]"
 done
-check "17 rungs in the CSV" '[[ $(($(wc -l < "$work/out/convergence.csv") - 1)) -eq 17 ]]'
-check "a slice rung of 64 mm" "grep -q '^slice,[^,]*,1,0.064,' '$work/out/convergence.csv'"
+check "19 rungs in the CSV" '[[ $(($(wc -l < "$work/out/convergence.csv") - 1)) -eq 19 ]]'
+check "a slice rung of 64 mm" "grep -q '^slice,[^,]*,1,0.064,double,' '$work/out/convergence.csv'"
+check "a rung with the law in single precision" "grep -q '^law_precision,[^,]*,1,0,single,' '$work/out/convergence.csv'"
 check "ladder complete" "python3 -c 'import json,sys; j=json.load(open(\"$work/out/convergence.json\")); sys.exit(0 if j[\"complete\"] else 1)'"
 check "every number finite" "! grep -qiE 'nan|inf' '$work/out/convergence.csv'"
 check "Markdown table has the target section" "grep -q 'Cheapest fidelity' '$work/out/convergence.md'"
