@@ -52,7 +52,8 @@ struct LawLanes {
     // ivdep, not omp simd: the latter gives `spring` per-lane storage that gcc then cannot vectorise.
 #pragma GCC ivdep
     for (std::size_t h = 0; h < n_lanes; ++h) {
-      Bare3<R> spring(R(io_sx[h]), R(io_sy[h]), R(io_sz[h]));
+      // Braces: with parentheses and these casts clang reads a function declaration.
+      Bare3<R> spring{static_cast<R>(io_sx[h]), static_cast<R>(io_sy[h]), static_cast<R>(io_sz[h])};
       const ContactForce<R> f = contact_force<Law, R>(law, Bare3<R>(R(in_nx[h]), R(in_ny[h]), R(in_nz[h])), R(in_overlap[h]),
                                                       Bare3<R>(R(in_vx[h]), R(in_vy[h]), R(in_vz[h])), R(in_m[h]), R(in_r[h]),
                                                       R(dt), spring);
