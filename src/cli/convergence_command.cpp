@@ -135,7 +135,6 @@ int convergence(ConvergenceOptions o) {
     std::fflush(stdout);
     const mill::MillResult sampling = mill::run_mill(mill::sampling_run_scene(scene, auto_dt));
     std::vector<std::pair<double, mill::MillResult>> step_runs;
-    write_outputs(o, scene, mill::ladder(sampling, auto_dt, step_runs, {}, scene.run.law_precision), false);
     const std::span<const double> finer(mill::ladder_time_step_factors + 1, std::size(mill::ladder_time_step_factors) - 1);
     const std::vector<double> slices = mill::ladder_slices(scene);
     std::vector<std::pair<double, mill::MillResult>> slice_runs;
@@ -143,10 +142,12 @@ int convergence(ConvergenceOptions o) {
     const auto all_done = [&] {
       return step_runs.size() == finer.size() && slice_runs.size() == slices.size() && precision_run.has_value();
     };
+    // The tables from every run so far, after each run.
     const auto write = [&] {
       write_outputs(o, scene, mill::ladder(sampling, auto_dt, step_runs, slice_runs, scene.run.law_precision,
                                            precision_run ? &*precision_run : nullptr), all_done());
     };
+    write();
     // The slices and the other precision first: they are the cheap runs.
     for (double length : slices) {
       std::printf("periodic slice run, %.3g m ...\n", length);
