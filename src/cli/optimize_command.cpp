@@ -168,7 +168,11 @@ int optimize(const OptimizeOptions& o) {
   auto opened = open_study("optimize", o.study_file, o.out, o.resume, o.threads, false);
   if (const int* code = std::get_if<int>(&opened)) return *code;
   OpenStudy& open = std::get<OpenStudy>(opened);
-  auto& [study, input, hash, journal] = open;
+  // Named references, not a structured binding: the lambdas below capture them, which C++20 allows
+  // but clang before 16 (Debian 12 has 14) refuses.
+  const optimizer::Study& study = open.study;
+  const std::string& hash = open.hash;
+  const auto& journal = open.journal;
 
   const auto choices = study.space.ball_diameter_choices();
   const int per_choice = std::max(1, study.optimizer.max_evaluations / static_cast<int>(choices.size()));

@@ -100,7 +100,11 @@ int sweep(const SweepOptions& o) {
   auto opened = open_study("sweep", o.study_file, o.out, o.resume, o.threads, true);
   if (const int* code = std::get_if<int>(&opened)) return *code;
   OpenStudy& open = std::get<OpenStudy>(opened);
-  auto& [study, input, hash, journal] = open;
+  // Named references, not a structured binding: the lambdas below capture them, which C++20 allows
+  // but clang before 16 (Debian 12 has 14) refuses.
+  const optimizer::Study& study = open.study;
+  const std::string& hash = open.hash;
+  const auto& journal = open.journal;
   const auto points = study.sweep->points();
   std::printf("millopt sweep %s: study \"%s\" (%s), %zu points%s\n", o.study_file.c_str(), study.name.c_str(), hash.c_str(),
               points.size(), study.calibration_illustrative ? " (ILLUSTRATIVE calibration)" : "");

@@ -65,9 +65,10 @@ struct HertzMindlin {
 
 // A law with its arithmetic in single precision (run.law_precision "single"): twice the lanes per
 // vector instruction for the square roots and divisions that bound the law. The state, the
-// separations and the overlap, and every sum over contacts stay double; a contact's force and
-// spring carry float's relative rounding (6e-8), far below a finite run's statistical error
-// (README, "Single precision in the law").
+// separations and the overlap, and every sum over contacts stay double. A contact's force and
+// spring then differ from double by up to about 1e-6 of their terms (float's unit rounding is
+// 6e-8, compounded through the law; tests/dem/single_precision_test.cpp bounds it), far below a
+// finite run's statistical error (README, "Single precision in the law").
 template <class Law>
 struct SinglePrecision : Law {
   using real = float;
