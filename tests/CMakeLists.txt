@@ -18,7 +18,7 @@ millopt_add_test(dem_physics_test LABELS physics
 millopt_add_test(dem_engine_test LABELS engine
   SOURCES dem/contact_params_test.cpp dem/neighbor_list_test.cpp dem/candidate_pairs_test.cpp dem/determinism_test.cpp dem/input_checks_test.cpp
           dem/uniform_balls_test.cpp
-          dem/wall_geometry_test.cpp
+          dem/wall_geometry_test.cpp dem/wall_history_test.cpp
   LIBS millopt_dem)
 millopt_add_test(mill_test LABELS mill
   SOURCES mill/mill_kinematics_test.cpp mill/impact_ledger_test.cpp mill/mill_run_test.cpp mill/convergence_test.cpp
