@@ -13,8 +13,9 @@
 namespace millopt::dem {
 namespace {
 
-// A history of `balls` balls with `slots` slots each, about a third of the balls in contact
-// with one to `slots` surfaces, and the springs of the touching slots nonzero.
+// A history of `balls` balls with `slots` slots each: about a third of the balls drawn, each slot
+// of those touching with probability 1/2 (so a drawn ball may end up with no contact), and the
+// springs of the touching slots nonzero.
 WallHistory random_history(std::size_t balls, int slots, std::mt19937& rng) {
   WallHistory h;
   h.resize(balls, slots);
