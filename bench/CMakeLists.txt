@@ -3,3 +3,6 @@ add_executable(dem_bench dem_bench.cpp heap_counter.cpp)
 target_link_libraries(dem_bench PRIVATE millopt_dem benchmark::benchmark)
 add_executable(mill_bench mill_bench.cpp heap_counter.cpp)
 target_link_libraries(mill_bench PRIVATE millopt_mill benchmark::benchmark)
+# Not a benchmark of millopt: each vCPU's load latency and FMA rate, alone and side by side.
+add_executable(host_probe host_probe.cpp)
+target_link_libraries(host_probe PRIVATE OpenMP::OpenMP_CXX)
