@@ -1,11 +1,11 @@
 // How fast each vCPU of this machine runs right now, alone and beside the other: the load
 // latency of a pointer chase and the FMA throughput. The 2-thread benchmarks wait at every step
-// on the slower thread, so their slow minutes show up here as one vCPU's slower loads
-// (bench/README.md, "What the two threads wait on").
+// on the slower thread, so their slow minutes show up here as one vCPU's slower loads (README,
+// Performance, "What the two threads wait on").
 //
 //   OMP_PROC_BIND=true build/bench/host_probe [MB]    (default 2 MB a thread)
 //
-// One line: the chase's ns a load for thread 0 alone, then threads 0 and 1 side by side, each
+// Two lines: the chase's ns a load for thread 0 alone, then for threads 0 and 1 side by side, each
 // through its own cycle; then GFLOP/s the same way.
 #include <omp.h>
 
@@ -82,6 +82,11 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "host_probe: the chase's size must be a number of MB in (0, 4096], got '%s'\n", argv[1]);
       return 2;
     }
+  }
+  if (omp_get_num_procs() < 2) {
+    std::fprintf(stderr, "host_probe: compares two vCPUs side by side; this machine gives the process %d\n",
+                 omp_get_num_procs());
+    return 2;
   }
   const std::size_t bytes = static_cast<std::size_t>(mb * 1048576.0);
   char chase[64];
