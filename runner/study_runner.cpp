@@ -246,12 +246,6 @@ Estimate estimate_cost(const study::Study& st, CostModel& cost, optimizer::Propo
   return e;
 }
 
-// What a scene simulates, its seed aside.
-std::string replicate_key(mill::MillScene s) {
-  s.run.seed = 0;
-  return io::scene_hash(s) + std::to_string(s.run.periodic_slice) + std::to_string(s.run.time_step_factor);
-}
-
 std::vector<study::Record> typed(const std::vector<json>& records) {
   std::vector<study::Record> out;
   for (const auto& j : records) out.push_back(j.get<study::Record>());
@@ -261,12 +255,20 @@ std::vector<study::Record> typed(const std::vector<json>& records) {
 std::string outcome_text(const study::Study& st, const study::Record& r) {
   char s[256];
   if (r.status == study::Status::failed) return "failed: " + r.reason;
-  if (r.status == study::Status::no_prediction)
-    return "E_W " + std::to_string(r.measured->specific_impact_energy.mean) + " J/(kg s), no prediction: " + r.reason;
-  const double v = st.objective == study::ObjectiveKind::throughput ? r.predicted->throughput : r.predicted->objective;
-  if (st.objective == study::ObjectiveKind::grinding_time || st.objective == study::ObjectiveKind::pareto)
-    std::snprintf(s, sizeof s, "grinding time %.4g h", v / 3600);
-  else std::snprintf(s, sizeof s, "%s %.4g %s", study::objective_name(st.objective), v, study::objective_unit(st.objective));
+  if (r.status == study::Status::no_prediction) {
+    std::snprintf(s, sizeof s, "E_W %.4g J/(kg s), no prediction: ", r.measured->specific_impact_energy.mean);
+    return s + r.reason;
+  }
+  // The objective in the units the reports use, the grinding time beside the other objectives.
+  const auto& p = *r.predicted;
+  if (st.objective == study::ObjectiveKind::throughput)
+    std::snprintf(s, sizeof s, "throughput %.4g kg/h (grinding time %.4g h)", p.throughput, p.grinding_time / 3600);
+  else if (st.objective == study::ObjectiveKind::specific_energy)
+    std::snprintf(s, sizeof s, "specific energy %.4g kWh/t (grinding time %.4g h)", p.specific_energy, p.grinding_time / 3600);
+  else if (st.objective == study::ObjectiveKind::pareto)
+    std::snprintf(s, sizeof s, "grinding time %.4g h, specific energy %.4g kWh/t", p.grinding_time / 3600, p.specific_energy);
+  else
+    std::snprintf(s, sizeof s, "grinding time %.4g h", p.grinding_time / 3600);
   return std::string(s) + (r.feasible ? "" : " (infeasible)");
 }
 
@@ -415,10 +417,6 @@ int run_study(const RunOptions& o) {
   std::unique_ptr<Backend> backend = mpi.ranks() > 1 ? mpi_backend(mpi) : local_workers(workers);
   std::map<int, study::Design> planned;  // every index planned so far: done or in flight
   for (const auto& [k, r] : done) planned[k] = r.design;
-  std::map<int, std::string> scene_keys;  // what each planned evaluation simulates, its seed aside
-  if (!sweep)
-    for (const auto& [k, r] : done)
-      scene_keys[k] = replicate_key(study::scene_at(st, r.design, st.confirm && r.fidelity == st.confirm->name ? *st.confirm : st.explore));
   std::map<int, EvaluationTask> in_flight;
   int next = 0;
   bool ended = false;
@@ -477,17 +475,11 @@ int run_study(const RunOptions& o) {
           ended = true;
           break;
         }
-        // Every design runs with the study's seed (common random numbers), but a design whose
-        // scene an earlier evaluation already ran (a repeat near the optimum, or a filling that
-        // rounds to the same ball count) gets the next seed: the same seed would only repeat
-        // the same numbers.
-        if (!sweep) {
-          const std::string key = replicate_key(p.scene);
-          int repeats = 0;
-          for (const auto& [j, kj] : scene_keys) repeats += j < next && kj == key;
-          scene_keys[next] = key;
-          p.scene.run.seed += static_cast<std::uint32_t>(repeats);
-        }
+        // Each evaluation of an optimisation runs with the study's seed plus its index. Common
+        // random numbers (one seed for every design) were measured not to lower the variance of
+        // the differences between designs (results/crn-experiment: correlations -0.64 to +0.28),
+        // and a seed of its own makes a repeat of a design an independent sample.
+        if (!sweep) p.scene.run.seed += static_cast<std::uint32_t>(next);
         study::Record refused;
         auto task = prepare(std::move(p.skeleton), std::move(p.scene), refused);
         planned[next] = task ? task->record.design : refused.design;
