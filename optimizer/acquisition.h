@@ -11,7 +11,7 @@
 //        of the posterior that one more observation with noise tau^2 would bring.
 //   nei  noisy EI (Letham et al. 2019): the noiseless EI averaged over joint posterior draws of
 //        the evaluated designs' true values, the draw's best as incumbent, conditioned on the draw.
-// Which one the surrogate uses is a study setting; bench/surrogate_bench measured them (README).
+// Which one the surrogate uses is a study setting; bench/surrogate_bench measured them (docs/optimisation.md).
 #include <Eigen/Dense>
 #include <cstdint>
 #include <string>

@@ -5,7 +5,7 @@
 # Requeued (preemption, node failure) or resubmitted after its walltime, it resumes from the
 # journal in $OUT: only the evaluations in flight are lost, and the resume says which.
 #
-# Sizing (docs/cluster.md): threads per evaluation x evaluations per node = cores per node. One
+# Sizing (docs/optimisation.md, "Where evaluations run"): threads per evaluation x evaluations per node = cores per node. One
 # evaluation gains 1.4-1.7x from 1 to 2 threads on the 60 L mill and less beyond; evaluations in
 # parallel scale almost perfectly. So prefer more ranks with 2 threads each, up to the study's
 # optimizer.batch_size evaluations at once (more ranks than that sit idle). Rank 0 needs little

@@ -94,8 +94,8 @@ std::string markdown(const std::string& scene_file, const mill::MillScene& scene
     }
   }
   o << "\nSlices: periodic along the axis, no end plates; they hold their share of the balls and powder, and "
-       "their power is scaled to the whole pot (README, run.periodic_slice). Law precision: the contact law's arithmetic "
-       "(README, run.law_precision); a single pair of runs, so its deviation is mostly the two runs' own scatter.\n";
+       "their power is scaled to the whole pot (docs/reference/scene.md, run.periodic_slice). Law precision: the contact law's arithmetic "
+       "(docs/reference/scene.md, run.law_precision); a single pair of runs, so its deviation is mostly the two runs' own scatter.\n";
   return o.str();
 }
 

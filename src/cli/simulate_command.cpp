@@ -99,7 +99,7 @@ int simulate(const SimulateOptions& o) {
 void add_simulate_command(CLI::App& app) {
   auto o = std::make_shared<SimulateOptions>();
   CLI::App* cmd = app.add_subcommand("simulate", "Run one mill scene and write DIR/summary.json (E_W, power, collisions)");
-  cmd->add_option("scene", o->scene_file, "Scene file (JSON); keys are documented in README.md")->required();
+  cmd->add_option("scene", o->scene_file, "Scene file (JSON); its keys: docs/reference/scene.md, or millopt schema scene")->required();
   cmd->add_option("--out", o->out_dir, "Output directory (default results/runs/<scene name>)");
   cmd->add_option("--threads", o->threads, "Threads (overrides run.threads; results depend on it bit-wise)")
       ->check(CLI::Range(1, 256));

@@ -38,7 +38,7 @@ void add_optimize_command(CLI::App& app) {
 }
 
 void add_sweep_command(CLI::App& app) {
-  add_study_command(app, "sweep", "Evaluate a study's sweep of one or two variables (a trade-off table)",
+  add_study_command(app, "sweep", "Evaluate a study's sweep of up to four variables (a trade-off table)",
                     "Output directory: journal.jsonl, evaluations.csv, summary.md, sweep.json, points/");
 }
 
