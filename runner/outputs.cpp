@@ -9,6 +9,8 @@
 #include "io/record_json.h"
 #include "io/summary_json.h"
 #include "optimizer/recommendation.h"
+#include "report/charts.h"
+#include "report/decision.h"
 
 namespace millopt::runner {
 
@@ -29,7 +31,7 @@ std::string num(double v) {
   return s.str();
 }
 
-json ranked_json(const optimizer::RankedDesign& d, const study::Record& r) {
+json ranked_json(const report::Standing& d, const study::Record& r) {
   return {{"index", d.index}, {"design", r.design}, {"fidelity", r.fidelity}, {"objective", d.objective},
           {"interval95", {d.lower95, d.upper95}}, {"log_sd", d.log_sd}, {"log_difference", d.log_difference},
           {"log_difference_sd", d.log_difference_sd}, {"distinguishable", d.distinguishable},
@@ -86,13 +88,14 @@ json best_json(const study::Study& st, const std::vector<study::Record>& unsorte
   if (!st.calibration_mismatches.empty())
     best["calibration_mismatch"] = io::calibration_mismatch_note(st.calibration_file, st.calibration_mismatches);
 
-  // The exploration's view: a Gaussian process over its records.
-  const optimizer::Recommendation rec = optimizer::recommend(st, explored, st.optimizer.seed);
-  json ranking = json::array(), indistinguishable = json::array(), per_size = json::object(), top = json::array();
+  // The exploration's view (a Gaussian process over its records) and the answer: the best
+  // confirmed design where the study confirms, else the exploration's (report/decision.h).
+  const report::Decision decision = report::decide(st, records);
+  const optimizer::Recommendation& rec = decision.exploration;
+  json ranking = json::array(), per_size = json::object(), top = json::array();
   for (const auto& d : rec.ranking) {
     const study::Record& r = *at.at(d.index);
-    if (ranking.size() < 10) ranking.push_back(ranked_json(d, r));
-    if (!d.distinguishable && d.index != rec.best()->index) indistinguishable.push_back(ranked_json(d, r));
+    if (ranking.size() < 10) ranking.push_back(ranked_json(report::standing_of(d), r));
     const std::string size = std::to_string(r.design.ball_diameter);
     if (!per_size.contains(size)) per_size[size] = r;
     if (top.size() < 5) top.push_back(r);
@@ -101,50 +104,23 @@ json best_json(const study::Study& st, const std::vector<study::Record>& unsorte
                          {"basis", "posterior mean of a Gaussian process of ln(objective) over the exploration's records"}};
   best["best_per_ball_diameter"] = per_size;
   best["top_designs"] = top;
-
-  // The answer: the best confirmed design where the study confirms, else the exploration's.
-  const study::Record* answer = rec.found ? at.at(rec.best()->index) : nullptr;
-  json recommended;
-  if (rec.found) {
-    recommended = ranked_json(*rec.best(), *answer);
-    recommended["basis"] = best["exploration"]["basis"];
-    recommended["indistinguishable"] = indistinguishable;
-  }
   if (!confirmed.empty()) {
-    std::vector<const study::Record*> ok;
-    for (const auto& r : confirmed)
-      if (optimizer::competes(r)) ok.push_back(&r);
-    std::stable_sort(ok.begin(), ok.end(), [](const auto* a, const auto* b) { return a->predicted->objective < b->predicted->objective; });
-    json list = json::array();
-    for (const auto* r : confirmed.empty() ? std::vector<const study::Record*>{} : ok) list.push_back(*r);
+    json list = json::array();  // the competing ones, best first
+    if (decision.confirmed)
+      for (const auto& s : decision.ranking) list.push_back(*at.at(s.index));
     best["confirmed"] = list;
-    if (!ok.empty()) {
-      const study::Record& b = *ok.front();
-      const double sign = st.objective == study::ObjectiveKind::throughput ? -1 : 1;
-      json same = json::array();
-      for (const auto* r : ok) {
-        if (r == &b) continue;
-        const double diff = std::log(std::abs(r->predicted->objective)) - std::log(std::abs(b.predicted->objective));
-        const double sd = std::hypot(r->predicted->objective_log_noise, b.predicted->objective_log_noise);
-        if (sign * diff <= 2 * sd) same.push_back({{"index", r->index}, {"design", r->design}, {"objective", r->predicted->objective},
-                                                   {"log_difference", sign * diff}, {"log_difference_sd", sd}});
-      }
-      const double obj = std::abs(b.predicted->objective), s = b.predicted->objective_log_noise;
-      recommended = {{"index", b.index}, {"design", b.design}, {"fidelity", b.fidelity}, {"objective", obj},
-                     {"interval95", {obj * std::exp(-1.96 * s), obj * std::exp(1.96 * s)}}, {"log_sd", s},
-                     {"grinding_time", b.predicted->grinding_time}, {"grinding_time_stderr", b.predicted->grinding_time_stderr},
-                     {"specific_energy", b.predicted->specific_energy}, {"throughput", b.predicted->throughput},
-                     {"power", b.measured->power.mean}, {"ball_mass", b.ball_mass}, {"extrapolated", b.predicted->extrapolated},
-                     {"basis", "measured at the confirmation fidelity (" + b.fidelity + "), the best of " +
-                                   std::to_string(ok.size()) + " confirmed designs; interval from the DEM's error"},
-                     {"indistinguishable", same}};
-      if (rec.found) recommended["exploration_choice"] = {{"index", answer->index}, {"design", answer->design},
-                                                           {"objective", rec.best()->objective}};
-      answer = &b;
-    }
   }
-  if (answer) {
-    best.update(json(*answer));  // the recommended record's own fields, flat, as before
+  if (decision.found()) {
+    const study::Record& answer = *at.at(decision.recommended.index);
+    json recommended = ranked_json(decision.recommended, answer);
+    recommended["basis"] = decision.basis;
+    json same = json::array();
+    for (const auto& s : decision.indistinguishable()) same.push_back(ranked_json(s, *at.at(s.index)));
+    recommended["indistinguishable"] = same;
+    if (decision.confirmed && rec.found)
+      recommended["exploration_choice"] = {{"index", rec.best()->index}, {"design", at.at(rec.best()->index)->design},
+                                           {"objective", rec.best()->objective}};
+    best.update(json(answer));  // the recommended record's own fields, flat, as before
     best["recommended"] = recommended;
   }
   if (st.objective == study::ObjectiveKind::pareto) {
@@ -197,16 +173,17 @@ std::string optimisation_summary(const study::Study& st, const json& best, bool 
     ++rank;
   }
   if (best.contains("confirmed")) {
-    md << "\n## Confirmed\n\n| record | ball [mm] | fin [mm] | J | N/Nc | E_W [J/(kg s)] | grinding time [h] | power [W] |\n|---|---|---|---|---|---|---|---|\n";
-    for (const auto& r : best["confirmed"]) {
-      char row[400];
-      std::snprintf(row, sizeof row, "| %d | %.1f | %.1f | %.3f | %.3f | %.4g +- %.2g | %.4g +- %.2g | %.4g |\n", r["index"].get<int>(),
-                    r["design"]["ball_diameter"].get<double>() * 1e3, r["design"]["fin_height"].get<double>() * 1e3,
-                    r["design"]["fill"].get<double>(), r["design"]["speed_fraction"].get<double>(),
-                    r["specific_impact_energy"].get<double>(), r["specific_impact_energy_stderr"].get<double>(),
-                    r["grinding_time"].get<double>() / 3600, r["grinding_time_stderr"].get<double>() / 3600,
-                    r["power"].get<double>());
-      md << row;
+    md << "\n## Confirmed\n\n| record | ball [mm] | fin [mm] | J | N/Nc | E_W [J/(kg s)] | grinding time [h] | specific energy [kWh/t] | "
+          "throughput [kg/h] | power [W] |\n|---|---|---|---|---|---|---|---|---|---|\n";
+    for (const auto& j : best["confirmed"]) {
+      const study::Record r = j.get<study::Record>();
+      char row[200];
+      std::snprintf(row, sizeof row, "| %d | %.1f | %.1f | %.3f | %.3f | ", r.index, r.design.ball_diameter * 1e3, r.design.fin_height * 1e3,
+                    r.design.fill, r.design.speed_fraction);
+      md << row << report::shown(r, report::ew_of(r)) << " | "
+         << report::shown(r, report::grinding_hours(r)) << " | " << report::shown(r, report::specific_energy_of(r)) << " | "
+         << report::shown(r, report::throughput_of(r)) << " | " << report::shown(r, report::power_of(r))
+         << " |\n";
     }
   }
   md << "\nEvery evaluation: evaluations.csv; the journal: journal.jsonl; the resolved study: study.resolved.json.\n";
@@ -236,27 +213,24 @@ std::string sweep_summary(const study::Study& st, const std::vector<study::Recor
   if (records.size() < total) md << "**Partial: " << records.size() << " of " << total << " points; resume with --resume.**\n\n";
   md << "| point | ";
   for (const auto& a : st.sweep->axes) md << study::sweep_variable_name(a.variable) << " | ";
-  md << "E_W [J/(kg s)] | power [W] | Kp [s^-0.5] | grinding time [s] | specific energy [kWh/t] |\n|---|";
+  md << "E_W [J/(kg s)] | power [W] | Kp [s^-0.5] | grinding time [h] | specific energy [kWh/t] | throughput [kg/h] |\n|---|";
   for (std::size_t k = 0; k < st.sweep->axes.size(); ++k) md << "---|";
-  md << "---|---|---|---|---|\n";
+  md << "---|---|---|---|---|---|\n";
   for (const auto& r : records) {
     md << "| " << r.index << " | ";
     for (const auto& p : r.point) md << (p.label.empty() ? num(p.value) : p.label) << " | ";
     if (r.status == study::Status::failed) {
-      md << "failed: " << r.reason << " | | | | |\n";
+      md << "failed: " << r.reason << " | | | | | |\n";
       continue;
     }
-    char row[300];
-    std::snprintf(row, sizeof row, "%.4g +- %.2g | %.4g +- %.2g | ", r.measured->specific_impact_energy.mean,
-                  r.measured->specific_impact_energy.stderr_, r.measured->power.mean, r.measured->power.stderr_);
-    md << row;
+    md << report::shown(r, report::ew_of(r)) << " | "
+       << report::shown(r, report::power_of(r)) << " | ";
     if (r.status != study::Status::ok) {
-      md << "no prediction: " << r.reason << " | | |\n";
+      md << "no prediction: " << r.reason << " | | | |\n";
       continue;
     }
-    std::snprintf(row, sizeof row, "%.4g +- %.2g | %.4g +- %.2g | %.4g |\n", r.predicted->kp, r.predicted->kp_stderr,
-                  r.predicted->grinding_time, r.predicted->grinding_time_stderr, r.predicted->specific_energy);
-    md << row;
+    md << report::shown(r, {r.predicted->kp, r.predicted->kp_stderr}) << " | " << report::shown(r, report::grinding_hours(r)) << " | "
+       << report::shown(r, report::specific_energy_of(r)) << " | " << report::shown(r, report::throughput_of(r)) << " |\n";
   }
   md << "\nEvery point: evaluations.csv; the journal: journal.jsonl; charge snapshots: points/; "
         "the report with plots: millopt report "

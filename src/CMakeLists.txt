@@ -59,7 +59,12 @@ target_link_libraries(millopt_io PUBLIC millopt_build_info millopt_mill millopt_
 add_library(millopt_report
   report/report_document.cpp
   report/charts.cpp
+  report/decision.cpp
+  report/decision_summary.cpp
+  report/paper_findings.cpp
+  report/resolved_study.cpp
   report/run_report.cpp
+  report/sensitivity.cpp
   report/surrogate_maps.cpp)
 target_link_libraries(millopt_report PUBLIC millopt_io millopt_optimizer)
 

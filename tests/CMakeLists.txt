@@ -68,8 +68,12 @@ add_test(NAME cli.sweep_report
                  ${CMAKE_SOURCE_DIR}/results)
 set_tests_properties(cli.sweep_report PROPERTIES LABELS "cli" TIMEOUT 600)
 millopt_add_test(report_test LABELS io
-  SOURCES report/report_document_test.cpp
+  SOURCES report/report_document_test.cpp report/decision_test.cpp report/paper_findings_test.cpp
   LIBS millopt_report)
+target_compile_definitions(report_test PRIVATE MILLOPT_STUDIES_DIR="${CMAKE_SOURCE_DIR}/studies")
+add_test(NAME report.pages
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/report/report_pages.sh $<TARGET_FILE:millopt> ${CMAKE_SOURCE_DIR}/results)
+set_tests_properties(report.pages PROPERTIES LABELS "cli" TIMEOUT 300)
 add_test(NAME cli.write_failure COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/write_failure.sh $<TARGET_FILE:millopt> ${CMAKE_CURRENT_SOURCE_DIR}/inputs)
 set_tests_properties(cli.write_failure PROPERTIES LABELS "cli" TIMEOUT 300)
 add_test(NAME cli.parallel COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/parallel.sh $<TARGET_FILE:millopt> ${CMAKE_CURRENT_SOURCE_DIR}/inputs)

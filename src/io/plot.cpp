@@ -21,7 +21,9 @@ bool plot_png(const PlotSpec& spec, const std::string& png) {
   const std::string tmp = png + ".tmp.png";
   g << "set terminal pngcairo size 900,600 noenhanced font ',11'\nset output " << quoted(tmp) << "\n"
     << "set title " << quoted(spec.title) << "\nset xlabel " << quoted(spec.x_label) << "\nset ylabel "
-    << quoted(spec.y_label) << "\nset grid\nset key below\n"
+    << quoted(spec.y_label) << "\nset grid\n"
+    // The key below the x label, with room between them (gnuplot 5.4 sets them touching).
+    << "set key below height 1.5\n"
     // Series colours: Okabe and Ito's colour-blind-safe set without its yellow, which gnuplot's
     // default sequence includes and which is unreadable on white.
     << "set linetype 1 lc rgb '#0072b2'\nset linetype 2 lc rgb '#d55e00'\nset linetype 3 lc rgb '#009e73'\n"
@@ -32,29 +34,45 @@ bool plot_png(const PlotSpec& spec, const std::string& png) {
   if (spec.equal_axes) g << "set size ratio -1\n";
   if (spec.pad) g << "set offsets graph 0.05, graph 0.05, graph 0.08, graph 0.08\n";
   if (!spec.colour_label.empty()) g << "set palette rgb 33,13,10\nset cblabel " << quoted(spec.colour_label) << "\n";
+  if (spec.x_shade.size() == 2)
+    g << "set object 1 rect from " << spec.x_shade[0] << ", graph 0 to " << spec.x_shade[1]
+      << ", graph 1 fc rgb '#e4e4e4' fs solid 1.0 noborder behind\n";
+  for (const Label& l : spec.labels)
+    g << "set label " << quoted(l.text) << " at " << l.x << ", " << l.y << " offset 0.6, 0.6 font ',9'\n";
   g << "plot ";
   for (std::size_t k = 0; k < spec.series.size(); ++k) {
     const Series& s = spec.series[k];
-    const std::string size = " ps " + std::to_string(s.point_size);
-    const std::string columns = s.image ? "1:2:3"
-                                : s.radius > 0 && !s.colour.empty() ? "1:2:(" + std::to_string(s.radius) + "):3"
-                                : s.y_error.empty() && s.colour.empty() ? "1:2" : "1:2:3";
-    g << (k ? ", " : "") << "'-' using " << columns << " with "
-      << (s.image                             ? std::string("image")
-          : s.line                            ? "lines lw 2" + (s.line_colour.empty() ? "" : " lc rgb '" + s.line_colour + "'")
-          : s.radius > 0 && !s.colour.empty() ? "circles fill solid noborder lc palette"
-          : !s.colour.empty()                 ? "points pt 7" + size + " lc palette"
-          : !s.line_colour.empty()            ? "points pt 7" + size + " lc rgb '" + s.line_colour + "'"
-          : s.y_error.empty()                 ? (s.connect ? "linespoints lw 1.5 pt 7" : "points pt 7") + size
-                                              : (s.connect ? "yerrorlines lw 1.5 pt 7" : "yerrorbars pt 7") + size)
+    const std::string size = " ps " + std::to_string(s.point_size), pt = " pt " + std::to_string(s.point_type);
+    const std::string rgb = s.line_colour.empty() ? "" : " lc rgb '" + s.line_colour + "'";
+    // The data columns, in the order the rows are written below: x y [dx] [dy] [y_high] [colour].
+    int column = 2;
+    std::string using_ = "1:2";
+    for (const auto* extra : {&s.x_error, &s.y_error, &s.y_high, &s.colour})
+      if (!extra->empty()) using_.append(":").append(std::to_string(++column));
+    std::string with;
+    if (s.image) with = "image";
+    else if (!s.y_high.empty()) with = "filledcurves fs transparent solid 0.25 noborder" + rgb;
+    else if (s.line) with = std::string(s.steps ? "steps" : "lines") + " lw 2" + rgb;
+    else if (s.radius > 0 && !s.colour.empty()) {
+      using_ = "1:2:(" + std::to_string(s.radius) + "):3";
+      with = "circles fill solid noborder lc palette";
+    } else {
+      const bool dx = !s.x_error.empty(), dy = !s.y_error.empty();
+      with = dx && dy ? "xyerrorbars" : dx ? "xerrorbars" : dy ? (s.connect ? "yerrorlines lw 1.5" : "yerrorbars")
+                                                             : (s.connect ? "linespoints lw 1.5" : "points");
+      with += pt + size + (!s.colour.empty() ? " lc palette" : rgb);
+    }
+    g << (k ? ", " : "") << "'-' using " << using_ << " with " << with
       << (s.title.empty() ? std::string(" notitle") : " title " + quoted(s.title));
   }
+  if (spec.x_shade.size() == 2 && !spec.x_shade_title.empty())
+    g << ", keyentry with boxes fc rgb '#e4e4e4' fs solid 1.0 title " << quoted(spec.x_shade_title);
   g << "\n";
   for (const Series& s : spec.series) {
     for (std::size_t i = 0; i < s.x.size(); ++i) {
       g << s.x[i] << ' ' << s.y[i];
-      if (!s.y_error.empty()) g << ' ' << s.y_error[i];
-      else if (!s.colour.empty()) g << ' ' << s.colour[i];
+      for (const auto* extra : {&s.x_error, &s.y_error, &s.y_high, &s.colour})
+        if (!extra->empty()) g << ' ' << (*extra)[i];
       g << '\n';
     }
     g << "e\n";

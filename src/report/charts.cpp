@@ -4,11 +4,13 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <map>
 #include <numbers>
 #include <string>
 #include <utility>
 
 #include "grinding/kinetics.h"
+#include "optimizer/recommendation.h"
 
 namespace millopt::report {
 
@@ -18,14 +20,107 @@ std::string number(double v, int significant) {
   return s;
 }
 
-std::string value_pm(double mean, double error) {
-  if (!(error > 0)) return number(mean, 4) + " (one batch: no error estimate)";
-  // Decimals so that the error shows two significant digits.
-  const int decimals = std::max(0, 1 - static_cast<int>(std::floor(std::log10(error))));
-  if (std::abs(mean) >= 1e5 || (std::abs(mean) < 1e-3 && mean != 0)) return number(mean, 4) + " ± " + number(error, 2);
-  char s[80];
-  std::snprintf(s, sizeof s, "%.*f ± %.*f", decimals, mean, decimals, error);
+int error_digits(int batches) { return batches > 0 && batches < 10 ? 1 : 2; }
+
+int last_digit(double error, int digits) {
+  // After rounding: 0.096 to one digit is 0.1, not 0.10.
+  int e = static_cast<int>(std::floor(std::log10(error)));
+  if (std::round(error / std::pow(10.0, e - digits + 1)) >= std::pow(10.0, digits)) ++e;
+  int last = e - digits + 1;
+  if (digits == 1 && std::round(error / std::pow(10.0, last)) == 1) --last;  // 0.14 -> 0.14, 0.096 -> 0.10
+  return last;
+}
+
+std::string interval_text(double lower, double upper, int digits) {
+  if (!(upper > lower) || !std::isfinite(upper - lower)) return number(lower, 3) + "-" + number(upper, 3);
+  const int last = last_digit((upper - lower) / 3.92, digits);  // a 95 % interval spans 3.92 sd
+  const int decimals = std::max(0, -last);
+  const double unit = std::pow(10.0, last);
+  char s[96];
+  std::snprintf(s, sizeof s, "%.*f-%.*f", decimals, std::round(lower / unit) * unit, decimals, std::round(upper / unit) * unit);
   return s;
+}
+
+std::string value_pm(double mean, double error, int digits) {
+  if (!(error > 0) || !std::isfinite(error)) return number(mean, 4) + " (one batch: no error estimate)";
+  const int last = last_digit(error, digits);
+  const double unit = std::pow(10.0, last);
+  const double m = std::round(mean / unit) * unit, err = std::round(error / unit) * unit;
+  char s[96];
+  const double magnitude = std::abs(m) > 0 ? std::abs(m) : err;
+  if (magnitude >= 1e6 || magnitude < 1e-3) {  // a shared power of ten: (1.230 +- 0.045)e-07
+    const int p = static_cast<int>(std::floor(std::log10(magnitude)));
+    const int decimals = std::max(0, p - last);
+    std::snprintf(s, sizeof s, "(%.*f ± %.*f)e%+03d", decimals, m / std::pow(10.0, p), decimals, err / std::pow(10.0, p), p);
+  } else {
+    const int decimals = std::max(0, -last);
+    std::snprintf(s, sizeof s, "%.*f ± %.*f", decimals, m, decimals, err);
+  }
+  return s;
+}
+
+Shown ew_of(const study::Record& r) {
+  if (!r.measured) return {};
+  return {r.measured->specific_impact_energy.mean, r.measured->specific_impact_energy.stderr_};
+}
+
+Shown power_of(const study::Record& r) {
+  if (!r.measured) return {};
+  return {r.measured->power.mean, r.measured->power.stderr_};
+}
+
+Shown grinding_hours(const study::Record& r) {
+  if (!r.predicted) return {};
+  return {r.predicted->grinding_time / 3600, r.predicted->grinding_time_stderr / 3600};
+}
+
+Shown specific_energy_of(const study::Record& r) {
+  if (!r.predicted || !r.measured) return {};
+  const double t = r.predicted->grinding_time_stderr / r.predicted->grinding_time;
+  const double p = r.measured->power.mean > 0 ? r.measured->power.stderr_ / r.measured->power.mean : 0;
+  return {r.predicted->specific_energy, r.predicted->specific_energy * std::hypot(t, p)};
+}
+
+Shown throughput_of(const study::Record& r) {
+  if (!r.predicted) return {};
+  // Journals before throughput was recorded: powder mass over the grinding time.
+  const double v = std::isfinite(r.predicted->throughput) || !r.measured
+                       ? r.predicted->throughput
+                       : r.measured->powder_mass / r.predicted->grinding_time * 3600;
+  return {v, v * r.predicted->grinding_time_stderr / r.predicted->grinding_time};
+}
+
+std::string shown(const study::Record& r, const Shown& s) {
+  if (!std::isfinite(s.value)) return "";
+  return value_pm(s.value, s.error, error_digits(r.measured ? r.measured->batches : 0));
+}
+
+std::string record_name(int index) {
+  std::string s = "#";  // appended, not "#" + ...: GCC 12 warns of an overlap in that (-Wrestrict, a false positive)
+  s += std::to_string(index);
+  return s;
+}
+
+std::string design_label(const study::Record& r) {
+  const auto& d = r.design;
+  return number(d.ball_diameter * 1e3, 3) + " mm balls, fin " + number(d.fin_height * 1e3, 3) + " mm, J " + number(d.fill, 3) +
+         ", " + number(d.speed_fraction, 3) + " Nc" + (r.rocking ? ", rocking" : "");
+}
+
+Shown objective_shown(const study::Study& st, const study::Record& r) {
+  switch (st.objective) {
+    case study::ObjectiveKind::specific_energy: return specific_energy_of(r);
+    case study::ObjectiveKind::throughput: return throughput_of(r);
+    default: return grinding_hours(r);
+  }
+}
+
+std::string objective_label(const study::Study& st) {
+  switch (st.objective) {
+    case study::ObjectiveKind::specific_energy: return "specific energy [kWh/t]";
+    case study::ObjectiveKind::throughput: return "throughput [kg/h]";
+    default: return "grinding time [h]";
+  }
 }
 
 Figures::Figures(std::string dir) : dir_(std::move(dir)), enabled_(io::gnuplot_available()) {
@@ -122,6 +217,139 @@ io::PlotSpec cross_section(const io::ChargeSnapshot& charge, double pot_diameter
       fin.y.push_back(s * u + c * v);
     }
     spec.series.push_back(std::move(fin));
+  }
+  return spec;
+}
+
+io::PlotSpec pareto_plot(const std::vector<study::Record>& records, const std::vector<int>& front) {
+  io::PlotSpec spec = io::plot_spec("Specific energy against grinding time: the trade-off, non-dominated designs ringed",
+                                    "grinding time to the target D50 [h], error bars: standard error",
+                                    "specific energy = power x time / powder mass [kWh/t]");
+  spec.pad = true;
+  spec.colour_label = "drive power [W]";
+  io::Series feasible = io::point_series("evaluated designs (colour: power)"), other = io::point_series("infeasible (over a limit)");
+  other.line_colour = "#999999";
+  io::Series ring = io::point_series("non-dominated (Pareto front)"), edge = io::line_series("");
+  ring.point_type = 6;
+  ring.point_size = 2.6;
+  ring.line_colour = edge.line_colour = "black";
+  edge.steps = true;
+  std::map<int, const study::Record*> at;
+  for (const auto& r : records) {
+    if (r.status != study::Status::ok || !r.predicted || !r.measured) continue;
+    at[r.index] = &r;
+    const Shown t = grinding_hours(r), e = specific_energy_of(r);
+    io::Series& s = optimizer::competes(r) ? feasible : other;
+    s.x.push_back(t.value);
+    s.y.push_back(e.value);
+    s.x_error.push_back(t.error);
+    s.y_error.push_back(e.error);
+    if (&s == &feasible) s.colour.push_back(r.measured->power.mean);
+  }
+  for (int i : front) {
+    const study::Record& r = *at.at(i);
+    ring.x.push_back(grinding_hours(r).value);
+    ring.y.push_back(specific_energy_of(r).value);
+    const auto& d = r.design;
+    spec.labels.push_back({ring.x.back(), ring.y.back(),
+                           record_name(i) + ": " + number(d.ball_diameter * 1e3, 3) + " mm, fin " +
+                               number(d.fin_height * 1e3, 3) + " mm, J " + number(d.fill, 2) + ", " +
+                               number(d.speed_fraction, 2) + " Nc"});
+  }
+  edge.x = ring.x;
+  edge.y = ring.y;
+  for (auto* s : {&feasible, &other, &edge, &ring})
+    if (!s->x.empty()) spec.series.push_back(*s);
+  return spec;
+}
+
+io::PlotSpec history_plot(const study::Study& st, const std::vector<study::Record>& records) {
+  const bool maximised = st.objective == study::ObjectiveKind::throughput;
+  io::PlotSpec spec = io::plot_spec("Objective of each evaluation, by ball size", "evaluation (journal index)",
+                                    objective_label(st) + (maximised ? ", maximised" : ", minimised") +
+                                        ", error bars: standard error");
+  spec.pad = true;
+  std::map<double, io::Series> by_size;
+  io::Series confirm = io::point_series("confirmation runs (second fidelity)");
+  confirm.point_type = 6;
+  confirm.point_size = 2.2;
+  confirm.line_colour = "black";
+  io::Series so_far = io::line_series("best feasible so far");
+  so_far.steps = true;
+  so_far.line_colour = "black";
+  std::vector<const study::Record*> sorted;
+  for (const auto& r : records) sorted.push_back(&r);
+  std::sort(sorted.begin(), sorted.end(), [](const auto* a, const auto* b) { return a->index < b->index; });
+  double best = NAN;
+  for (const auto* r : sorted) {
+    if (r->status != study::Status::ok || !r->predicted) continue;
+    const Shown v = objective_shown(st, *r);
+    io::Series* s = &confirm;
+    if (r->proposal.source != "confirm") {
+      auto [it, added] = by_size.try_emplace(r->design.ball_diameter, io::point_series(number(r->design.ball_diameter * 1e3, 3) + " mm balls"));
+      s = &it->second;
+    }
+    s->x.push_back(r->index);
+    s->y.push_back(v.value);
+    s->y_error.push_back(std::isfinite(v.error) ? v.error : 0.0);
+    if (optimizer::competes(*r) && (!std::isfinite(best) || (maximised ? v.value > best : v.value < best))) best = v.value;
+    if (std::isfinite(best)) {
+      so_far.x.push_back(r->index);
+      so_far.y.push_back(best);
+    }
+  }
+  for (auto& [size, s] : by_size) spec.series.push_back(std::move(s));
+  if (!confirm.x.empty()) spec.series.push_back(std::move(confirm));
+  if (!so_far.x.empty()) spec.series.push_back(std::move(so_far));
+  return spec;
+}
+
+io::PlotSpec kp_plot(const grinding::KpRelation& rel, const std::vector<KpPoint>& designs,
+                     const std::vector<KpPoint>& experiments, bool illustrative) {
+  io::PlotSpec spec = io::plot_spec(std::string("Grinding rate against specific impact energy: the calibration and this study's designs") +
+                                        (illustrative ? " (ILLUSTRATIVE calibration)" : ""),
+                                    "specific impact energy E_W [J/(kg s)], error bars: standard error",
+                                    "grinding rate Kp [s^-0.5]");
+  double lo = rel.fitted_min, hi = rel.fitted_max;
+  for (const auto* list : {&designs, &experiments})
+    for (const auto& p : *list) {
+      lo = std::min(lo, p.ew - p.ew_error);
+      hi = std::max(hi, p.ew + p.ew_error);
+    }
+  lo = std::max(0.0, lo - 0.05 * (hi - lo));
+  hi += 0.05 * (hi - lo);
+  io::Series band = io::line_series(std::string("95 % confidence band of the fit (") + grinding::kp_form_name(rel.form) + ")");
+  band.line = false;
+  band.line_colour = "#0072b2";
+  io::Series fit = io::line_series(std::string("calibration: ") + grinding::kp_form_name(rel.form) + " fit");
+  fit.line_colour = "#0072b2";
+  for (int k = 0; k <= 100; ++k) {
+    const double e = lo + (hi - lo) * k / 100;
+    const double kp = rel.kp(e), se = rel.quantile95() * rel.kp_fit_stderr(e);
+    fit.x.push_back(e);
+    fit.y.push_back(kp);
+    band.x.push_back(e);
+    band.y.push_back(kp - se);
+    band.y_high.push_back(kp + se);
+  }
+  spec.x_shade = {rel.fitted_min, rel.fitted_max};
+  spec.x_shade_title = "calibrated E_W range";
+  spec.series = {band, fit};
+  std::vector<std::string> groups;  // in first-seen order: experiments first
+  for (const auto* list : {&experiments, &designs})
+    for (const auto& p : *list)
+      if (std::find(groups.begin(), groups.end(), p.group) == groups.end()) groups.push_back(p.group);
+  for (const auto& g : groups) {
+    io::Series s = io::point_series(g);
+    for (const auto* list : {&experiments, &designs})
+      for (const auto& p : *list)
+        if (p.group == g) {
+          s.x.push_back(p.ew);
+          s.y.push_back(p.kp);
+          s.x_error.push_back(p.ew_error);
+          s.y_error.push_back(p.kp_error);
+        }
+    spec.series.push_back(std::move(s));
   }
   return spec;
 }

@@ -60,6 +60,7 @@ std::string read_bytes(const std::string& path) {
 void ReportDocument::heading(const std::string& text) { blocks_.push_back({Kind::heading, text, {}, {}}); }
 void ReportDocument::paragraph(const std::string& text) { blocks_.push_back({Kind::paragraph, text, {}, {}}); }
 void ReportDocument::warning(const std::string& text) { blocks_.push_back({Kind::warning, text, {}, {}}); }
+void ReportDocument::bullets(const std::vector<std::string>& items) { blocks_.push_back({Kind::bullets, {}, {}, {items}}); }
 void ReportDocument::preformatted(const std::string& text) { blocks_.push_back({Kind::preformatted, text, {}, {}}); }
 void ReportDocument::figure(const std::string& file, const std::string& caption) {
   blocks_.push_back({Kind::figure, file, caption, {}});
@@ -78,9 +79,13 @@ std::string ReportDocument::markdown(const std::string& dir) const {
       case Kind::heading: o << "## " << b.text << "\n\n"; break;
       case Kind::paragraph: o << b.text << "\n\n"; break;
       case Kind::warning: o << "**" << b.text << "**\n\n"; break;
+      case Kind::bullets:
+        for (const auto& item : b.rows.front()) o << "- " << item << "\n";
+        o << "\n";
+        break;
       case Kind::preformatted: o << "```\n" << b.text << (b.text.ends_with('\n') ? "" : "\n") << "```\n\n"; break;
       case Kind::figure:
-        if (std::filesystem::exists(dir + "/" + b.text)) o << "![" << b.caption << "](" << b.text << ")\n\n*" << b.caption << "*\n\n";
+        if (!b.text.empty() && std::filesystem::exists(dir + "/" + b.text)) o << "![" << b.caption << "](" << b.text << ")\n\n*" << b.caption << "*\n\n";
         break;
       case Kind::table: {
         for (std::size_t r = 0; r < b.rows.size(); ++r) {
@@ -106,6 +111,7 @@ std::string ReportDocument::html(const std::string& dir) const {
   o << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>" << escape_html(title_) << "</title>\n"
     << "<style>body{font-family:sans-serif;max-width:1100px;margin:2em auto;padding:0 1em;color:#222}"
        "table{border-collapse:collapse;margin:1em 0;font-size:0.9em}td,th{border:1px solid #bbb;padding:3px 7px;text-align:right}"
+       "td:nth-child(-n+2),th:nth-child(-n+2){text-align:left}"
        "th{background:#eee}figure{margin:1.5em 0}img{max-width:100%}figcaption{font-style:italic;color:#444}"
        "pre{background:#f6f6f6;padding:0.8em;overflow-x:auto;font-size:0.85em}.warning{font-weight:bold;color:#a00}</style>\n"
        "</head><body>\n<h1>" << escape_html(title_) << "</h1>\n";
@@ -114,10 +120,15 @@ std::string ReportDocument::html(const std::string& dir) const {
       case Kind::heading: o << "<h2>" << escape_html(b.text) << "</h2>\n"; break;
       case Kind::paragraph: o << "<p>" << escape_html(b.text) << "</p>\n"; break;
       case Kind::warning: o << "<p class=\"warning\">" << escape_html(b.text) << "</p>\n"; break;
+      case Kind::bullets:
+        o << "<ul>\n";
+        for (const auto& item : b.rows.front()) o << "<li>" << escape_html(item) << "</li>\n";
+        o << "</ul>\n";
+        break;
       case Kind::preformatted: o << "<pre>" << escape_html(b.text) << "</pre>\n"; break;
       case Kind::figure: {
         const std::string path = dir + "/" + b.text;
-        if (!std::filesystem::exists(path)) break;
+        if (b.text.empty() || !std::filesystem::exists(path)) break;  // not drawn (no gnuplot)
         o << "<figure><img alt=\"" << escape_html(b.caption) << "\" src=\"data:image/png;base64," << base64(read_bytes(path))
           << "\"><figcaption>" << escape_html(b.caption) << "</figcaption></figure>\n";
         break;

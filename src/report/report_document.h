@@ -14,6 +14,7 @@ class ReportDocument {
   void heading(const std::string& text);
   void paragraph(const std::string& text);
   void warning(const std::string& text);  // set off in bold (partial runs, illustrative calibrations)
+  void bullets(const std::vector<std::string>& items);
   void table(const std::vector<std::string>& header, const std::vector<std::vector<std::string>>& rows);
   // `file` relative to the report's directory; left out of both renderings when it does not exist.
   void figure(const std::string& file, const std::string& caption);
@@ -23,11 +24,11 @@ class ReportDocument {
   std::string html(const std::string& dir) const;
 
  private:
-  enum class Kind { heading, paragraph, warning, table, figure, preformatted };
+  enum class Kind { heading, paragraph, warning, bullets, table, figure, preformatted };
   struct Block {
     Kind kind;
     std::string text, caption;
-    std::vector<std::vector<std::string>> rows;  // tables: the header first
+    std::vector<std::vector<std::string>> rows;  // tables: the header first; bullets: one row of items
   };
   std::string title_;
   std::vector<Block> blocks_;

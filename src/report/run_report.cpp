@@ -12,7 +12,11 @@
 #include "io/journal.h"
 #include "io/record_json.h"
 #include "report/charts.h"
+#include "report/decision_summary.h"
+#include "report/paper_findings.h"
 #include "report/report_document.h"
+#include "report/resolved_study.h"
+#include "report/sensitivity.h"
 #include "report/surrogate_maps.h"
 
 namespace millopt::report {
@@ -37,10 +41,24 @@ bool ok(const json& r) { return r.value("status", "") == "ok"; }
 bool measured(const json& r) { return ok(r) || r.value("status", "") == "no_prediction"; }
 double num(const json& r, const char* key) { return r.contains(key) && r[key].is_number() ? r[key].get<double>() : NAN; }
 
-std::string design_label(const json& r) {
-  const auto& d = r["design"];
-  return number(d["ball_diameter"].get<double>() * 1e3, 3) + " mm balls, fin " + number(d["fin_height"].get<double>() * 1e3, 3) +
-         " mm, J " + number(d["fill"].get<double>(), 3) + ", " + number(d["speed_fraction"].get<double>(), 3) + " Nc";
+std::string design_label(const json& r) { return report::design_label(r.get<study::Record>()); }
+
+// The typed records. Journals before records carried their batch count: one batch per revolution
+// (tumbling) or per swing (rocking, at the study's swings per minute), from the time sampled.
+std::vector<study::Record> typed(const Records& records, const json& resolved) {
+  const json input = resolved.value("input", json::object());
+  const double swings_per_minute =
+      input.contains("mill") && input["mill"].contains("rocking") ? input["mill"]["rocking"].value("swings_per_minute", 0.0) : 0.0;
+  std::vector<study::Record> out;
+  for (const auto& r : records) {
+    study::Record t = r.get<study::Record>();
+    if (t.measured && t.measured->batches == 0 && t.measured->sampled_time > 0) {
+      const double per_minute = t.rocking ? swings_per_minute : t.design.speed_fraction * t.critical_speed_rpm;
+      t.measured->batches = static_cast<int>(std::lround(t.measured->sampled_time * per_minute / 60));
+    }
+    out.push_back(std::move(t));
+  }
+  return out;
 }
 
 // What every report ends with: the warnings met, the software and the resolved input.
@@ -76,15 +94,19 @@ void add_provenance(ReportDocument& doc, const Records& records, const json& pro
 }
 
 // The table of every evaluation, with the time step and its stability margin.
-void add_evaluations_table(ReportDocument& doc, const Records& records, const std::vector<std::string>& swept) {
+void add_evaluations_table(ReportDocument& doc, const Records& records, const std::vector<study::Record>& typed_records,
+                           const std::vector<std::string>& swept) {
   std::vector<std::string> header = {"#"};
   header.insert(header.end(), swept.begin(), swept.end());
   for (const char* h : {"ball [mm]", "fin [mm]", "J", "N/Nc", "balls", "dt [us]", "dt / limit", "E_W [J/(kg s)]", "power [W]",
-                        "Kp [s^-0.5]", "grinding time [h]", "specific energy [kWh/t]", "collisions [1/s]",
+                        "Kp [s^-0.5]", "grinding time [h]", "specific energy [kWh/t]", "throughput [kg/h]", "collisions [1/s]",
                         "energy balance error", "wall time [s]"})
     header.push_back(h);
   std::vector<std::vector<std::string>> rows;
-  for (const auto& r : records) {
+  for (std::size_t k = 0; k < records.size(); ++k) {
+    const json& r = records[k];
+    const study::Record& t = typed_records[k];
+    const int digits = error_digits(t.measured ? t.measured->batches : 0);
     std::vector<std::string> row = {std::to_string(r["index"].get<int>())};
     for (const auto& s : swept) {
       const json& v = r["point"][s];
@@ -97,50 +119,123 @@ void add_evaluations_table(ReportDocument& doc, const Records& records, const st
                            r.contains("time_step") ? number(num(r, "time_step") * 1e6, 3) : "",
                            r.contains("stability_limit") ? number(num(r, "time_step") / num(r, "stability_limit"), 2) : ""});
     if (measured(r)) {
-      row.insert(row.end(), {value_pm(num(r, "specific_impact_energy"), num(r, "specific_impact_energy_stderr")),
-                             value_pm(num(r, "power"), num(r, "power_stderr"))});
+      row.insert(row.end(), {value_pm(num(r, "specific_impact_energy"), num(r, "specific_impact_energy_stderr"), digits),
+                             value_pm(num(r, "power"), num(r, "power_stderr"), digits)});
       if (ok(r))
-        row.insert(row.end(), {value_pm(num(r, "kp"), num(r, "kp_stderr")),
-                               value_pm(num(r, "grinding_time") / 3600, num(r, "grinding_time_stderr") / 3600),
-                               number(num(r, "specific_energy"), 4)});
+        row.insert(row.end(), {value_pm(num(r, "kp"), num(r, "kp_stderr"), digits), shown(t, grinding_hours(t)),
+                               shown(t, specific_energy_of(t)), shown(t, throughput_of(t))});
       else
-        row.insert(row.end(), {"no prediction: " + r.value("reason", std::string("?")), "", ""});
+        row.insert(row.end(), {"no prediction: " + r.value("reason", std::string("?")), "", "", ""});
       row.insert(row.end(), {r.contains("collision_rate_total") ? number(num(r, "collision_rate_total"), 4) : "",
                              r.contains("energy_balance_relative_error") ? number(num(r, "energy_balance_relative_error"), 2) : ""});
     } else {
       row.push_back("failed: " + r.value("reason", std::string("?")));
-      row.insert(row.end(), 6, "");
+      row.insert(row.end(), 7, "");
     }
     row.push_back(number(num(r, "wall_time"), 3));
     rows.push_back(std::move(row));
   }
   doc.heading("Every evaluation");
-  doc.paragraph("Uncertainties are standard errors from batch means (one batch per revolution or swing period); Kp and the "
-                "grinding time carry the E_W error and the calibration's coefficient error. dt / limit: the time step over "
-                "the explicit integrator's stability limit for the stiffest contact.");
+  doc.paragraph("Uncertainties are standard errors from batch means (one batch per revolution or swing period), printed to "
+                "the digits they support (one significant digit below ten batches, two from ten; a leading 1 keeps two); "
+                "Kp, the grinding time, the specific energy and the throughput carry the E_W error and the calibration's "
+                "coefficient error, the specific energy the power's as well. dt / limit: the time step over the explicit "
+                "integrator's stability limit for the stiffest contact.");
   doc.table(header, rows);
 }
 
-// Best designs by grinding time, with their D50(t) curves.
-void add_best_designs(ReportDocument& doc, Figures& fig, Records ok_records, const json& grinding, std::size_t count) {
-  std::sort(ok_records.begin(), ok_records.end(),
-            [](const json& a, const json& b) { return a["grinding_time"].get<double>() < b["grinding_time"].get<double>(); });
-  if (ok_records.size() > count) ok_records.resize(count);
-  if (ok_records.empty()) return;
-  doc.heading("Best designs (shortest grinding time to the target D50)");
+// The best designs by the study's objective on their own measurements, each against the best and
+// against the one ranked above it, with their D50(t) curves.
+void add_best_designs(ReportDocument& doc, Figures& fig, const study::Study& st, std::vector<study::Record> good,
+                      std::size_t count, const std::string& what) {
+  std::stable_sort(good.begin(), good.end(), [](const auto& a, const auto& b) { return a.predicted->objective < b.predicted->objective; });
+  if (good.size() > count) good.resize(count);
+  if (good.empty()) return;
+  doc.heading("Best " + what + " by " + objective_label(st).substr(0, objective_label(st).find(" [")) + " (each on its own measurement)");
   std::vector<std::vector<std::string>> rows;
   std::vector<std::string> names;
-  for (const auto& r : ok_records) {
-    names.push_back("#" + std::to_string(r["index"].get<int>()) + ": " + design_label(r));
-    rows.push_back({names.back(), value_pm(num(r, "specific_impact_energy"), num(r, "specific_impact_energy_stderr")),
-                    value_pm(num(r, "grinding_time") / 3600, num(r, "grinding_time_stderr") / 3600),
-                    number(num(r, "specific_energy"), 4), value_pm(num(r, "power"), num(r, "power_stderr"))});
+  Records curves;
+  for (std::size_t k = 0; k < good.size(); ++k) {
+    const study::Record& r = good[k];
+    names.push_back(record_name(r.index) + ": " + design_label(r));
+    curves.push_back(json(r));
+    const Standing vs_best = measured_standing(st, r, good.front()), vs_above = measured_standing(st, r, good[k ? k - 1 : 0]);
+    rows.push_back({std::to_string(k + 1), names.back(),
+                    shown(r, ew_of(r)),
+                    shown(r, grinding_hours(r)), shown(r, specific_energy_of(r)), shown(r, throughput_of(r)),
+                    shown(r, power_of(r)),
+                    k ? difference_text(vs_best.log_difference, vs_best.log_difference_sd) : "-",
+                    k ? difference_text(vs_above.log_difference, vs_above.log_difference_sd) : "-"});
   }
-  doc.table({"design", "E_W [J/(kg s)]", "grinding time [h]", "specific energy [kWh/t]", "power [W]"}, rows);
-  doc.figure(fig.draw("grinding_curves", grinding_curves(ok_records, names, grinding["initial_d50"].get<double>(),
-                                                         grinding["limit_ratio"].get<double>(),
-                                                         grinding["target_d50"].get<double>())),
-             "Predicted D50 against grinding time for the best designs (Eq. 12 with the calibrated Kp)");
+  doc.table({"rank", "design", "E_W [J/(kg s)]", "grinding time [h]", "specific energy [kWh/t]", "throughput [kg/h]", "power [W]",
+             "worse than the first (> 2 sd?)", "worse than the one above (> 2 sd?)"},
+            rows);
+  doc.paragraph("Differences are of ln(" + objective_label(st).substr(0, objective_label(st).find(" [")) +
+                ") with the DEM's standard errors of both designs (the calibration's error is common to all and left out); "
+                "\"yes\" where a difference exceeds 2 standard deviations.");
+  doc.figure(fig.draw("grinding_curves", grinding_curves(curves, names, st.grinding.initial_d50, st.grinding.limit_ratio,
+                                                         st.grinding.target_d50)),
+             "Predicted D50 against grinding time for the best " + what + " (Eq. 12 with the calibrated Kp)");
+}
+
+// The trade-off between grinding time and specific energy, and the Kp(E_W) picture.
+void add_tradeoff_figures(ReportDocument& doc, Figures& fig, const study::Study& st, const std::vector<study::Record>& records,
+                          const Decision& decision) {
+  std::vector<study::Record> with;
+  for (const auto& r : records)
+    if (r.status == study::Status::ok && r.predicted) with.push_back(r);
+  if (with.empty()) return;
+  doc.heading("Trade-off: grinding time against specific energy");
+  const std::vector<int> front = optimizer::pareto_front(with);
+  std::string names;
+  for (int i : front) names += (names.empty() ? "" : ", ") + record_name(i);
+  doc.paragraph("Specific energy is drive power x grinding time / powder mass, so designs of one power lie on one line through "
+                "the origin; the colour shows the power, and a design off the others' line draws more or less power for its "
+                "time. Non-dominated (no other feasible design is both faster and cheaper in energy): " +
+                (names.empty() ? std::string("none") : names) + ".");
+  doc.figure(fig.draw("time_vs_energy", pareto_plot(with, front)),
+             "Specific energy against grinding time, every evaluation with a prediction, coloured by drive power; the Pareto "
+             "front ringed and labelled with its designs");
+
+  // Kp(E_W): where the study's designs fall on the calibration.
+  const auto& rel = st.relation;
+  std::vector<KpPoint> designs, experiments;
+  for (const auto& r : records) {
+    if (!r.measured) continue;
+    const double ew = r.measured->specific_impact_energy.mean;
+    const bool chosen = decision.found() && r.index == decision.recommended.index;
+    designs.push_back({ew, r.measured->specific_impact_energy.stderr_, r.predicted ? r.predicted->kp : rel.kp(ew),
+                       r.predicted ? r.predicted->kp_stderr : 0.0,
+                       chosen ? "recommended design (#" + std::to_string(r.index) + ")"
+                              : r.predicted && r.predicted->extrapolated ? "designs outside the calibrated range (extrapolated)"
+                              : r.predicted ? "designs inside the calibrated range" : "designs with no prediction (far outside)"});
+  }
+  // The calibration's experiments, from its file where it still holds the relation the run used.
+  std::string source = "its experiments are not shown: the calibration file " + st.calibration_file + " is not readable from here";
+  if (!st.calibration_file.empty() && fs::exists(st.calibration_file)) {
+    try {
+      const json c = read_json(st.calibration_file);
+      const json& rc = c.at("relation").at("coefficients");
+      if (std::abs(rc.at("a").get<double>() - rel.a) <= 1e-9 * std::abs(rel.a)) {
+        for (const auto& e : c.at("experiments"))
+          experiments.push_back({e.at("specific_impact_energy").get<double>(), e.value("specific_impact_energy_stderr", 0.0),
+                                 e.at("kp").get<double>(), e.value("kp_stderr", 0.0), "calibration experiments"});
+        source = "its experiments from " + st.calibration_file;
+      } else {
+        source = "its experiments are not shown: " + st.calibration_file + " has been refitted since this run";
+      }
+    } catch (const std::exception&) {
+      source = "its experiments are not shown: " + st.calibration_file + " does not read as a calibration";
+    }
+  }
+  doc.heading("Kp(E_W): where the designs fall on the calibration");
+  doc.paragraph(std::string("The ") + grinding::kp_form_name(rel.form) + " relation the run used, Kp = " +
+                value_pm(rel.a, rel.a_stderr) + (rel.form == grinding::KpForm::proportional ? " x E_W" : " (a), b = " + value_pm(rel.b, rel.b_stderr)) +
+                ", with its 95 % confidence band, fitted over E_W " + number(rel.fitted_min, 3) + "-" + number(rel.fitted_max, 3) +
+                " J/(kg s) (shaded); " + source + ".");
+  doc.figure(fig.draw("kp_vs_ew", kp_plot(rel, designs, experiments, st.calibration_illustrative)),
+             "Grinding rate against specific impact energy: the calibration with its 95 % band, the calibrated range shaded, "
+             "and this study's designs at their E_W");
 }
 
 void add_spectra(ReportDocument& doc, Figures& fig, const Records& chosen) {
@@ -191,16 +286,20 @@ std::string axis_title(const json& axis, double& scale) {
   return words.at(v) + (unit == "m" ? " [mm]" : " [-]");
 }
 
-ReportResult sweep_report(const std::string& dir, ReportDocument& doc, Figures& fig) {
-  const json resolved = read_json(dir + "/study.resolved.json");
+ReportResult sweep_report(const std::string& dir, const json& resolved, ReportDocument& doc, Figures& fig) {
   const io::JournalContents journal = io::read_journal(dir + "/journal.jsonl");
   const Records& records = journal.records;
+  const std::vector<study::Record> typed_records = typed(records, resolved);
+  const study::Study st = study_of_resolved(resolved);
   const json& axes = resolved["resolved"]["sweep"];
   const std::size_t total = resolved["resolved"]["points"].get<std::size_t>();
   ReportResult result{RunKind::sweep, records.size() < total, fig.enabled(), {}};
   status_lines(doc, result.partial, std::to_string(records.size()) + " of " + std::to_string(total) +
                                         " points evaluated; resume with millopt sweep STUDY --out DIR --resume.",
                calibration_of(resolved), journal.torn, fig, calibration_mismatch_of(resolved));
+  const Decision decision = decide(st, typed_records);
+  const SummaryInput summary{&st, &resolved, &typed_records, &decision, true, result.partial, dir};
+  add_decision_summary(doc, summary);
 
   double xs = 1;
   const std::string x_name = axes[0]["variable"], x_title = axis_title(axes[0], xs);
@@ -223,8 +322,9 @@ ReportResult sweep_report(const std::string& dir, ReportDocument& doc, Figures& 
   };
   json fixed = resolved["resolved"]["fixed"];
   for (const auto& a : axes) fixed.erase(a["variable"].get<std::string>());
+  doc.heading("The sweep");
   doc.paragraph("Swept: " + x_title + (group_name.empty() ? "" : ", one curve per " + group_name) + ". Fixed: " +
-                fixed.dump() + " (SI units); the rest as in the study below.");
+                fixed.dump() + " (SI units); the rest as in the study below. Run directory: " + dir + ".");
   doc.heading("Specific impact energy and power");
   const auto plot = [&](const std::string& name, const std::string& key, const std::string& err, double scale,
                         const std::string& title, const std::string& y_label) {
@@ -237,15 +337,17 @@ ReportResult sweep_report(const std::string& dir, ReportDocument& doc, Figures& 
   plot("specific_impact_energy", "specific_impact_energy", "specific_impact_energy_stderr", 1.0,
        "Specific impact energy E_W (Eq. 10) against " + x_title, "E_W [J/(kg s)], error bars: standard error");
   plot("power", "power", "power_stderr", 1.0, "Drive power against " + x_title, "power [W], error bars: standard error");
+  add_paper_comparison(doc, st.name, typed_records);
   doc.heading("Grinding time and specific energy");
   plot("grinding_time", "grinding_time", "grinding_time_stderr", 1.0 / 3600, "Grinding time to the target D50 against " + x_title,
        "grinding time [h], error bars: standard error");
   plot("specific_energy", "specific_energy", "", 1.0, "Specific grinding energy against " + x_title,
        "power x grinding time / powder mass [kWh/t]");
-  Records good;
-  for (const auto& r : records)
-    if (ok(r)) good.push_back(r);
-  add_best_designs(doc, fig, good, resolved["resolved"]["grinding"], 3);
+  add_tradeoff_figures(doc, fig, st, typed_records, decision);
+  std::vector<study::Record> good;
+  for (const auto& r : typed_records)
+    if (optimizer::competes(r)) good.push_back(r);
+  add_best_designs(doc, fig, st, good, 5, "points");
   // Spectra and snapshots of at most six points, spread over the sweep.
   Records chosen;
   const std::size_t step = std::max<std::size_t>(1, (records.size() + 5) / 6);
@@ -259,72 +361,75 @@ ReportResult sweep_report(const std::string& dir, ReportDocument& doc, Figures& 
   for (const auto& r : chosen) {
     char file[64];
     std::snprintf(file, sizeof file, "/points/%03d-charge.csv", r["index"].get<int>());
-    if (!measured(r) || !fs::exists(dir + file)) continue;
+    const std::string name = "charge_" + std::to_string(r["index"].get<int>());
+    // The snapshots are not committed with the shipped runs: a picture drawn when they were there is kept.
+    const bool drawn_before = !fs::exists(dir + file) && fig.enabled() && fs::exists(dir + "/figures/" + name + ".png");
+    if (!measured(r) || (!fs::exists(dir + file) && !drawn_before)) continue;
     if (!heading) {
       doc.heading("Charge snapshots (cross-section, at the start of sampling)");
       heading = true;
     }
     const std::string title = "Charge of #" + std::to_string(r["index"].get<int>()) + ": " + design_label(r) +
                               (r.value("rocking", false) ? ", rocking" : "");
-    doc.figure(fig.draw("charge_" + std::to_string(r["index"].get<int>()),
-                        cross_section(io::read_snapshot_csv(dir + file), r["pot_diameter"].get<double>(),
-                                      r["design"]["ball_diameter"].get<double>(), fins(r), title)),
+    doc.figure(drawn_before ? "figures/" + name + ".png"
+                            : fig.draw(name, cross_section(io::read_snapshot_csv(dir + file), r["pot_diameter"].get<double>(),
+                                                           r["design"]["ball_diameter"].get<double>(), fins(r), title)),
                title + " (world frame, gravity down; colour: ball speed)");
   }
   std::vector<std::string> swept;
   for (const auto& a : axes) swept.push_back(a["variable"]);
-  add_evaluations_table(doc, records, swept);
+  add_evaluations_table(doc, records, typed_records, swept);
   add_provenance(doc, records, resolved["provenance"], resolved["input"]);
   return result;
 }
 
-ReportResult optimisation_report(const std::string& dir, ReportDocument& doc, Figures& fig) {
-  const json resolved = read_json(dir + "/study.resolved.json");
+ReportResult optimisation_report(const std::string& dir, const json& resolved, ReportDocument& doc, Figures& fig) {
   io::JournalContents journal = io::read_journal(dir + "/journal.jsonl");
   // Journaled as they finished (several workers): the report goes by index.
   std::sort(journal.records.begin(), journal.records.end(), [](const json& a, const json& b) { return a["index"] < b["index"]; });
   const Records& records = journal.records;
+  const std::vector<study::Record> typed_records = typed(records, resolved);
   const bool have_best = fs::exists(dir + "/best.json");
   const json best = have_best ? read_json(dir + "/best.json") : json();
   ReportResult result{RunKind::optimisation, !have_best || !best.value("complete", false), fig.enabled(), {}};
   status_lines(doc, result.partial, "the optimisation did not finish (" + std::to_string(records.size()) +
                                         " evaluations journaled); resume with millopt optimize STUDY --out DIR --resume.",
                calibration_of(resolved), journal.torn, fig, calibration_mismatch_of(resolved));
+  const bool modelled = resolved["resolved"].contains("variables");
+  const study::Study st = study_of_resolved(resolved);
+  const Decision decision = modelled ? decide(st, typed_records) : Decision{};
+  const SummaryInput summary{&st, &resolved, &typed_records, &decision, false, result.partial, dir};
+  add_decision_summary(doc, summary);
   doc.paragraph("Objective: " + resolved["resolved"]["objective"].get<std::string>() + " (minimised; throughput maximised), " +
                 resolved["resolved"]["optimizer"]["algorithm"].get<std::string>() + ", free variables " +
-                resolved["resolved"]["free_variables"].dump() + ".");
-  doc.heading("Optimiser history");
-  const std::string objective = resolved["resolved"]["objective"];
-  const std::string unit = objective == "grinding_time"     ? "grinding time [s]"
-                           : objective == "specific_energy" ? "specific energy [kWh/t]"
-                                                            : "minus throughput [kg/h] (throughput is maximised)";
-  io::PlotSpec history = io::plot_spec("Objective against evaluation", "evaluation", "objective: " + unit);
-  history.pad = true;
-  io::Series each = io::point_series("evaluation"), so_far = io::line_series("best so far (feasible)");
-  double best_value = INFINITY;
-  for (const auto& r : records) {
-    if (!ok(r)) continue;
-    each.x.push_back(r["index"].get<int>());
-    each.y.push_back(num(r, "objective"));
-    if (r.value("feasible", false)) best_value = std::min(best_value, num(r, "objective"));
-    if (std::isfinite(best_value)) {
-      so_far.x.push_back(r["index"].get<int>());
-      so_far.y.push_back(best_value);
+                resolved["resolved"]["free_variables"].dump() + "; " + std::to_string(decision.exploration_records) +
+                " exploration and " + std::to_string(decision.confirmed_records) + " confirmation evaluations. Run directory: " +
+                dir + ".");
+  add_tradeoff_figures(doc, fig, st, typed_records, decision);
+  if (modelled) {
+    add_sensitivity(doc, summary);
+    // The friction conditions' runs, as sweep studies beside the report.
+    for (const auto& [file, study] : friction_studies(summary)) {
+      fs::create_directories(dir + "/sensitivity");
+      io::write_file_atomically(dir + "/" + file, study.dump(2) + "\n");
+      result.files.push_back(file);
     }
   }
-  history.series = {each, so_far};
-  doc.figure(fig.draw("history", history), "Objective of each evaluation and the best feasible value so far");
-  if (resolved["resolved"].contains("variables")) {
-    const study::Study st = study_of_resolved(resolved);
+  std::vector<study::Record> good;
+  for (const auto& r : typed_records)
+    if (optimizer::competes(r)) good.push_back(r);
+  add_best_designs(doc, fig, st, good, 5, "designs");
+  doc.heading("Optimiser history");
+  doc.figure(fig.draw("history", history_plot(st, typed_records)),
+             "Objective of each evaluation (" + objective_label(st) + "), one series per ball size, and the best feasible value so far");
+  if (modelled) {
     std::vector<study::Record> explored;
-    for (const auto& r : records) {
-      study::Record t = r.get<study::Record>();
-      if (t.proposal.source != "confirm") explored.push_back(std::move(t));
-    }
+    for (const auto& r : typed_records)
+      if (r.proposal.source != "confirm") explored.push_back(r);
     add_surrogate_maps(doc, fig, st, explored);
     add_ball_size_tradeoff(doc, fig, st, explored);
   }
-  doc.heading("Trade-offs: E_W against each free variable, by ball size");
+  doc.heading("E_W against each free variable, by ball size");
   const auto by_ball = [](const json& r) { return number(r["design"]["ball_diameter"].get<double>() * 1e3, 3) + " mm balls"; };
   for (const auto& v : resolved["resolved"]["free_variables"]) {
     const std::string name = v;
@@ -339,20 +444,11 @@ ReportResult optimisation_report(const std::string& dir, ReportDocument& doc, Fi
     spec.y_label = "E_W [J/(kg s)], error bars: standard error";
     doc.figure(fig.draw("ew_vs_" + name, spec), spec.title + ", by ball size");
   }
-  io::PlotSpec trade = quantity_plot(records, [](const json& r) { return r["grinding_time"].get<double>() / 3600; }, by_ball,
-                                     "specific_energy", "", 1.0, false);
-  trade.title = "Grinding time against specific energy, every evaluation";
-  trade.x_label = "grinding time to the target D50 [h]";
-  trade.y_label = "specific energy [kWh/t]";
-  doc.figure(fig.draw("time_vs_energy", trade), trade.title + ", by ball size");
-  Records good;
-  for (const auto& r : records)
-    if (ok(r) && r.value("feasible", false)) good.push_back(r);
-  add_best_designs(doc, fig, good, resolved["resolved"]["grinding"], 5);
-  std::sort(good.begin(), good.end(), [](const json& a, const json& b) { return a["grinding_time"] < b["grinding_time"]; });
-  if (good.size() > 3) good.resize(3);
-  add_spectra(doc, fig, good);
-  add_evaluations_table(doc, records, {});
+  Records spectra_of;
+  std::stable_sort(good.begin(), good.end(), [](const auto& a, const auto& b) { return a.predicted->objective < b.predicted->objective; });
+  for (std::size_t k = 0; k < good.size() && k < 3; ++k) spectra_of.push_back(json(good[k]));
+  add_spectra(doc, fig, spectra_of);
+  add_evaluations_table(doc, records, typed_records, {});
   add_provenance(doc, records, resolved["provenance"], resolved["input"]);
   return result;
 }
@@ -403,13 +499,14 @@ RunKind detect_run(const std::string& dir) {
 
 ReportResult write_report(const std::string& dir) {
   const RunKind kind = detect_run(dir);
+  const json resolved = kind == RunKind::convergence ? json() : read_json(dir + "/study.resolved.json");
   const std::string name = kind == RunKind::convergence ? "Error against run time: " + fs::path(dir).filename().string()
-                           : kind == RunKind::sweep     ? "Sweep report: " + fs::path(dir).filename().string()
-                                                        : "Optimisation report: " + fs::path(dir).filename().string();
+                           : kind == RunKind::sweep     ? "Sweep: " + study_name(resolved, dir)
+                                                        : "Optimisation: " + study_name(resolved, dir);
   ReportDocument doc(name);
   Figures fig(dir);
-  ReportResult result = kind == RunKind::sweep          ? sweep_report(dir, doc, fig)
-                        : kind == RunKind::optimisation ? optimisation_report(dir, doc, fig)
+  ReportResult result = kind == RunKind::sweep          ? sweep_report(dir, resolved, doc, fig)
+                        : kind == RunKind::optimisation ? optimisation_report(dir, resolved, doc, fig)
                                                         : convergence_report(dir, doc, fig);
   if (fig.enabled())
     for (const auto& e : fs::directory_iterator(dir + "/figures")) result.files.push_back("figures/" + e.path().filename().string());

@@ -10,20 +10,7 @@
 
 namespace millopt::report {
 
-using nlohmann::json;
-
 namespace {
-
-study::Variable variable_of(const json& v) {
-  study::Variable out;
-  if (v.is_number()) out.fixed = v.get<double>();
-  else if (v.contains("values")) out.values = v["values"].get<std::vector<double>>();
-  else {
-    out.min = v.at("min").get<double>();
-    out.max = v.at("max").get<double>();
-  }
-  return out;
-}
 
 struct Axis {
   const char* name;
@@ -79,25 +66,6 @@ std::map<double, const study::Record*> best_per_size(const study::Study& st, con
 }
 
 }  // namespace
-
-study::Study study_of_resolved(const json& resolved) {
-  study::Study st;
-  const json& r = resolved.at("resolved");
-  const json& v = r.at("variables");
-  st.space.ball_diameter = variable_of(v.at("ball_diameter"));
-  st.space.fin_height = variable_of(v.at("fin_height"));
-  st.space.fill = variable_of(v.at("fill"));
-  st.space.speed_fraction = variable_of(v.at("speed_fraction"));
-  const std::string objective = r.at("objective");
-  st.objective = objective == "specific_energy" ? study::ObjectiveKind::specific_energy
-                 : objective == "throughput"    ? study::ObjectiveKind::throughput
-                 : objective == "pareto"        ? study::ObjectiveKind::pareto
-                                                : study::ObjectiveKind::grinding_time;
-  st.max_power = r.value("max_power", 0.0);
-  st.max_ball_mass = r.value("max_ball_mass", 0.0);
-  st.optimizer.seed = r.at("optimizer").value("seed", 1u);
-  return st;
-}
 
 void add_surrogate_maps(ReportDocument& doc, Figures& fig, const study::Study& st, const std::vector<study::Record>& explored) {
   std::vector<const Axis*> free;
@@ -188,9 +156,9 @@ void add_ball_size_tradeoff(ReportDocument& doc, Figures& fig, const study::Stud
     t.y.push_back(r->predicted->grinding_time / 3600);
     t.y_error.push_back(r->predicted->grinding_time_stderr / 3600);
     rows.push_back({number(size * 1e3, 3), number(r->design.fin_height * 1e3, 3), number(r->design.fill, 3),
-                    number(r->design.speed_fraction, 3), value_pm(r->measured->specific_impact_energy.mean, r->measured->specific_impact_energy.stderr_),
-                    value_pm(r->predicted->grinding_time / 3600, r->predicted->grinding_time_stderr / 3600),
-                    number(r->measured->power.mean, 3), std::to_string(r->index)});
+                    number(r->design.speed_fraction, 3), shown(*r, ew_of(*r)),
+                    shown(*r, grinding_hours(*r)), shown(*r, power_of(*r)),
+                    record_name(r->index)});
   }
   ew.series = {e};
   time.series = {t};

@@ -6,17 +6,12 @@
 // overlaid; then E_W and the grinding time against ball size at each size's best design.
 // Gaussian processes are fitted again from the journal's exploration records (seeded as the
 // optimiser's), so the report needs nothing but the run directory.
-#include <nlohmann/json.hpp>
-
 #include "report/charts.h"
 #include "report/report_document.h"
 #include "study/record.h"
 #include "study/study.h"
 
 namespace millopt::report {
-
-// The design space and objective of an optimisation, from its study.resolved.json.
-study::Study study_of_resolved(const nlohmann::json& resolved);
 
 void add_surrogate_maps(ReportDocument& doc, Figures& fig, const study::Study& study,
                         const std::vector<study::Record>& explored);

@@ -37,6 +37,10 @@ TEST(ReportDocument, MissingFiguresAreLeftOut) {
   doc.figure("nowhere.png", "caption");
   EXPECT_EQ(doc.html("/nonexistent").find("<img"), std::string::npos);
   EXPECT_EQ(doc.markdown("/nonexistent").find("nowhere.png"), std::string::npos);
+  ReportDocument undrawn("t");  // Figures::draw gives "" without gnuplot: not the directory itself
+  undrawn.figure("", "caption");
+  EXPECT_EQ(undrawn.html(".").find("<img"), std::string::npos);
+  EXPECT_EQ(undrawn.markdown(".").find("caption"), std::string::npos);
 }
 
 TEST(ReportDocument, TextIsEscaped) {
@@ -53,6 +57,45 @@ TEST(Charts, ValueWithErrorShowsTwoSignificantDigitsOfTheError) {
   EXPECT_EQ(value_pm(158.66, 0.19), "158.66 ± 0.19");
   EXPECT_EQ(value_pm(11.8, 2.04), "11.8 ± 2.0");
   EXPECT_EQ(value_pm(9.75, 0.0), "9.75 (one batch: no error estimate)");
+}
+
+// Worked cases: the error rounded first (0.0996 is 0.10 at two digits, not 0.100), one digit for
+// a two-batch error (uncertain by 71 %) unless it leads with a 1, the value to the error's last
+// digit, and a shared power of ten for large and small numbers.
+TEST(Charts, ValueWithErrorRoundsTheErrorFirstAndKeepsItsDigits) {
+  EXPECT_EQ(value_pm(9.96, 0.0996), "9.96 ± 0.10");
+  EXPECT_EQ(value_pm(14.1416, 0.0028, 1), "14.142 ± 0.003");
+  EXPECT_EQ(value_pm(13.5951, 0.0271, 1), "13.60 ± 0.03");
+  EXPECT_EQ(value_pm(9.96, 0.096, 1), "9.96 ± 0.10");
+  EXPECT_EQ(value_pm(4.92, 0.18, 1), "4.9 ± 0.2");
+  EXPECT_EQ(value_pm(4.92, 0.14, 1), "4.92 ± 0.14") << "a leading 1 keeps two digits";
+  EXPECT_EQ(value_pm(0.42776, 0.00074, 1), "0.4278 ± 0.0007");
+  EXPECT_EQ(value_pm(13647.17, 720), "13650 ± 720");
+  EXPECT_EQ(value_pm(1.234e-7, 4.5e-9), "(1.234 ± 0.045)e-07");
+  EXPECT_EQ(value_pm(2.5e6, 3.1e4, 1), "(2.50 ± 0.03)e+06");
+  EXPECT_EQ(value_pm(-3.14159, 0.052), "-3.142 ± 0.052");
+  EXPECT_EQ(error_digits(2), 1);
+  EXPECT_EQ(error_digits(9), 1);
+  EXPECT_EQ(error_digits(10), 2);
+  EXPECT_EQ(error_digits(0), 2) << "unknown: two";
+}
+
+// A 95 % interval to the digits of its own standard deviation (a quarter of its width nearly).
+TEST(Charts, IntervalBoundsKeepTheDigitsItsWidthSupports) {
+  EXPECT_EQ(interval_text(3.093, 3.748, 1), "3.1-3.7");
+  EXPECT_EQ(interval_text(0.4471, 0.4732, 1), "0.447-0.473");
+  EXPECT_EQ(interval_text(3.093, 3.748, 2), "3.09-3.75");
+  EXPECT_EQ(interval_text(3412, 4447, 2), "3410-4450");
+  EXPECT_EQ(interval_text(2.0, 2.5, 1), "2.00-2.50") << "sd 0.13: a leading 1 keeps two digits";
+  EXPECT_EQ(interval_text(5, 5, 1), "5-5") << "no width: as given";
+}
+
+// Bullets in both renderings, escaped in HTML.
+TEST(ReportDocument, BulletsAreListsInBothRenderings) {
+  ReportDocument doc("t");
+  doc.bullets({"a < b", "c"});
+  EXPECT_NE(doc.markdown(".").find("- a < b\n- c\n"), std::string::npos);
+  EXPECT_NE(doc.html(".").find("<ul>\n<li>a &lt; b</li>\n<li>c</li>\n</ul>"), std::string::npos);
 }
 
 // Each axis of a convergence ladder is its own pair of series, so a slice is never drawn as a
