@@ -76,9 +76,9 @@ std::string point_text(const std::string& axis, const SweepPoint& p) {
 
 double sd_of(const SweepPoint& a, const SweepPoint& b) { return std::hypot(a.ew_error, b.ew_error); }
 
-// A ratio or a percentage to two digits, whole from 100 (not 1.9e+03).
+// A ratio or a percentage to two digits, whole from 99.5 (not 1.9e+03, nor 99.7 as 1e+02).
 std::string short_number(double v) {
-  if (std::abs(v) < 100) return number(v, 2);
+  if (std::abs(v) < 99.5) return number(v, 2);
   char s[32];
   std::snprintf(s, sizeof s, "%.0f", v);
   return s;

@@ -3,6 +3,7 @@
 // the paper's figures has its findings (a renamed study would silently lose its section).
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -41,6 +42,9 @@ TEST(PaperFindings, ARiseIsReproducedReversedOrLostInTheNoise) {
   const Assessment a = assess(f, curve("friction", {0.15, 0.5, 0.8}, {5, 3, 10}, 0.1));
   EXPECT_EQ(a.verdict, Verdict::not_reproduced);
   EXPECT_NE(a.ours.find("falls from mu 0.15 to mu 0.5"), std::string::npos) << a.ours;
+  // Large ratios in whole numbers, not in powers of ten.
+  const Assessment big = assess(f, curve("friction", {0.15, 0.8}, {1, 1 + 99.7 * std::sqrt(2.0) * 0.1}, 0.1));
+  EXPECT_NE(big.ours.find("first to last +1410 % (100 sd in the paper's direction)"), std::string::npos) << big.ours;
 }
 
 TEST(PaperFindings, FlatMaximumAndAboveTheFirst) {
