@@ -73,7 +73,13 @@ millopt_add_test(report_test LABELS io
 target_compile_definitions(report_test PRIVATE MILLOPT_STUDIES_DIR="${CMAKE_SOURCE_DIR}/studies")
 add_test(NAME report.pages
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/report/report_pages.sh $<TARGET_FILE:millopt> ${CMAKE_SOURCE_DIR}/results)
-set_tests_properties(report.pages PROPERTIES LABELS "cli" TIMEOUT 300)
+# Label "report", not "cli": it remakes two whole reports, which the sanitizer stage (-L cli) would
+# slow down many times over; report_test (label io) runs the same code there.
+set_tests_properties(report.pages PROPERTIES LABELS "report" TIMEOUT 300)
+# Six DEM runs (about a minute): by hand, with scripts/test -L slow.
+add_test(NAME report.sensitivity_runs
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/report/sensitivity_runs.sh $<TARGET_FILE:millopt> ${CMAKE_SOURCE_DIR}/results)
+set_tests_properties(report.sensitivity_runs PROPERTIES LABELS "slow" TIMEOUT 900)
 add_test(NAME cli.write_failure COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/write_failure.sh $<TARGET_FILE:millopt> ${CMAKE_CURRENT_SOURCE_DIR}/inputs)
 set_tests_properties(cli.write_failure PROPERTIES LABELS "cli" TIMEOUT 300)
 add_test(NAME cli.parallel COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/parallel.sh $<TARGET_FILE:millopt> ${CMAKE_CURRENT_SOURCE_DIR}/inputs)

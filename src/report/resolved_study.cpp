@@ -79,6 +79,19 @@ bool friction_swept(const json& resolved) {
   return false;
 }
 
+std::string find_calibration_file(const std::string& file, const std::string& dir) {
+  namespace fs = std::filesystem;
+  if (file.empty()) return "";
+  if (fs::path(file).is_absolute()) return fs::exists(file) ? file : "";
+  std::error_code ec;
+  for (fs::path start : {fs::current_path(ec), fs::absolute(dir, ec)})
+    for (fs::path p = start.lexically_normal(); !p.empty(); p = p.parent_path()) {
+      if (fs::exists(p / file, ec)) return (p / file).lexically_normal().string();
+      if (p == p.root_path()) break;
+    }
+  return "";
+}
+
 std::string study_name(const json& resolved, const std::string& dir) {
   const std::string name = resolved.contains("input") ? resolved["input"].value("name", std::string()) : std::string();
   if (!name.empty()) return name;

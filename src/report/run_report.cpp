@@ -180,7 +180,7 @@ void add_best_designs(ReportDocument& doc, Figures& fig, const study::Study& st,
 
 // The trade-off between grinding time and specific energy, and the Kp(E_W) picture.
 void add_tradeoff_figures(ReportDocument& doc, Figures& fig, const study::Study& st, const std::vector<study::Record>& records,
-                          const Decision& decision) {
+                          const Decision& decision, const std::string& dir) {
   std::vector<study::Record> with;
   for (const auto& r : records)
     if (r.status == study::Status::ok && r.predicted) with.push_back(r);
@@ -212,9 +212,9 @@ void add_tradeoff_figures(ReportDocument& doc, Figures& fig, const study::Study&
   }
   // The calibration's experiments, from its file where it still holds the relation the run used.
   std::string source = "its experiments are not shown: the calibration file " + st.calibration_file + " is not readable from here";
-  if (!st.calibration_file.empty() && fs::exists(st.calibration_file)) {
+  if (const std::string file = find_calibration_file(st.calibration_file, dir); !file.empty()) {
     try {
-      const json c = read_json(st.calibration_file);
+      const json c = read_json(file);
       const json& rc = c.at("relation").at("coefficients");
       if (std::abs(rc.at("a").get<double>() - rel.a) <= 1e-9 * std::abs(rel.a)) {
         for (const auto& e : c.at("experiments"))
@@ -343,7 +343,7 @@ ReportResult sweep_report(const std::string& dir, const json& resolved, ReportDo
        "grinding time [h], error bars: standard error");
   plot("specific_energy", "specific_energy", "", 1.0, "Specific grinding energy against " + x_title,
        "power x grinding time / powder mass [kWh/t]");
-  add_tradeoff_figures(doc, fig, st, typed_records, decision);
+  add_tradeoff_figures(doc, fig, st, typed_records, decision, dir);
   std::vector<study::Record> good;
   for (const auto& r : typed_records)
     if (optimizer::competes(r)) good.push_back(r);
@@ -405,7 +405,7 @@ ReportResult optimisation_report(const std::string& dir, const json& resolved, R
                 resolved["resolved"]["free_variables"].dump() + "; " + std::to_string(decision.exploration_records) +
                 " exploration and " + std::to_string(decision.confirmed_records) + " confirmation evaluations. Run directory: " +
                 dir + ".");
-  add_tradeoff_figures(doc, fig, st, typed_records, decision);
+  add_tradeoff_figures(doc, fig, st, typed_records, decision, dir);
   if (modelled) {
     add_sensitivity(doc, summary);
     // The friction conditions' runs, as sweep studies beside the report.

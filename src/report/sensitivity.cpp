@@ -57,6 +57,9 @@ std::vector<const study::Record*> competitors_of(const SummaryInput& in, std::si
   return out;
 }
 
+// The friction runs of a design, relative to the run directory (the study: this and ".json").
+std::string friction_run(int index) { return "sensitivity/friction-" + std::to_string(index); }
+
 std::string impact_speed_of(const SummaryInput& in) {
   const json& r = (*in.resolved)["resolved"];
   for (const char* key : {"scene_at_start_point", "scene_at_first_point"})
@@ -145,11 +148,12 @@ std::vector<Reranking> rerankings(const SummaryInput& in) {
     std::string designs;
     for (std::size_t k = 0; k < competitors.size() && k < 3; ++k) designs += (k ? ", " : "") + record_name(competitors[k]->index);
     for (const double delta : {-0.1, 0.1}) {
+      if (!(mu + delta > 0)) continue;  // no friction below zero: the upper condition alone
       Reranking x;
       x.condition = "ball and wall friction " + number(mu + delta, 3) + " (the study: " + number(mu, 3) + ")";
       std::vector<Scored> s;
       for (std::size_t k = 0; k < competitors.size() && k < 3 && !in.dir.empty(); ++k) {
-        const std::string journal = in.dir + "/sensitivity/friction-" + std::to_string(competitors[k]->index) + "/journal.jsonl";
+        const std::string journal = in.dir + "/" + friction_run(competitors[k]->index) + "/journal.jsonl";
         if (!fs::exists(journal)) continue;
         for (const auto& j : io::read_journal(journal).records) {
           const study::Record r = j.get<study::Record>();
@@ -162,11 +166,8 @@ std::vector<Reranking> rerankings(const SummaryInput& in) {
         x.note = "from the runs in sensitivity/ (" + designs + " only, at the fidelity of their records)";
       } else {
         x.note = "needs new runs: " + designs + " at friction " + number(mu + delta, 3) + ", at the fidelity of their records ('" +
-                 competitors.front()->fidelity + "')" +
-                 (studies.empty() ? std::string()
-                                  : "; the report wrote them as sweep studies: for s in DIR/sensitivity/friction-*.json; do millopt sweep "
-                                    "\"$s\" --out \"${s%.json}\" --allow-calibration-mismatch; done; then millopt report DIR again (the "
-                                    "mismatch is the point: the calibration's Kp(E_W), fitted at the study's friction, is kept)");
+                 competitors.front()->fidelity + "')";
+        x.runs_written = !studies.empty();
       }
       out.push_back(x);
     }
@@ -180,6 +181,9 @@ std::vector<std::pair<std::string, json>> friction_studies(const SummaryInput& i
   if (!in.decision->found() || !resolved.contains("input") || friction_swept(resolved)) return out;
   const json& input = resolved["input"];
   const json& r = resolved["resolved"];
+  // Without the calibration file the runs would measure nothing the report can use.
+  const std::string calibration = find_calibration_file(in.study->calibration_file, in.dir);
+  if (calibration.empty()) return out;
   for (const auto* rec : competitors_of(in, 3)) {
     json s = input;
     for (const char* k : {"$schema", "optimizer", "fidelity", "objective", "constraints", "sweep"}) s.erase(k);
@@ -187,14 +191,14 @@ std::vector<std::pair<std::string, json>> friction_studies(const SummaryInput& i
     s["variables"] = {{"ball_diameter", rec->design.ball_diameter}, {"fin_height", rec->design.fin_height},
                       {"fill", rec->design.fill}, {"speed_fraction", rec->design.speed_fraction}};
     const auto rounded = [](double v) { return std::round(v * 1e6) / 1e6; };  // 0.7, not 0.7000000000000001
-    s["sweep"] = json::array({{{"variable", "friction"}, {"values", {rounded(rec->friction - 0.1), rounded(rec->friction + 0.1)}}}});
-    // The calibration where the run found it, relative to the study's folder (studies resolve
-    // their paths so), or absolute where there is no run directory.
-    const std::string calibration = r.contains("calibration") ? r["calibration"].value("file", std::string()) : std::string();
-    if (!calibration.empty() && fs::exists(calibration)) {
-      const fs::path file = fs::absolute(calibration).lexically_normal();
-      s["calibration"] = in.dir.empty() ? file.string() : file.lexically_relative(fs::absolute(in.dir + "/sensitivity").lexically_normal()).string();
-    }
+    json values = json::array();
+    for (const double delta : {-0.1, 0.1})
+      if (rec->friction + delta > 0) values.push_back(rounded(rec->friction + delta));
+    s["sweep"] = json::array({{{"variable", "friction"}, {"values", values}}});
+    // The calibration the run used, relative to the study's folder (studies resolve their paths
+    // so), or absolute where there is no run directory.
+    const fs::path file = calibration;
+    s["calibration"] = in.dir.empty() ? file.string() : file.lexically_relative(fs::absolute(in.dir + "/sensitivity").lexically_normal()).string();
     // The run settings of the record's fidelity: the study's, the fidelity's over them, the
     // revolutions it resolved to, and the record's own slice.
     json run = input.value("run", json::object());
@@ -208,7 +212,7 @@ std::vector<std::pair<std::string, json>> friction_studies(const SummaryInput& i
     }
     if (rec->periodic_slice > 0) run["periodic_slice"] = rec->periodic_slice;
     s["run"] = run;
-    out.emplace_back("sensitivity/friction-" + std::to_string(rec->index) + ".json", s);
+    out.emplace_back(friction_run(rec->index) + ".json", s);
   }
   return out;
 }
@@ -236,8 +240,17 @@ void add_sensitivity(ReportDocument& doc, const SummaryInput& in) {
     computed += x.computed;
     robust += x.computed && x.robust;
   }
+  std::size_t runs = 0;
+  for (const auto& [file, study] : friction_studies(in)) runs += study["sweep"][0]["values"].size();
+  if (std::any_of(list.begin(), list.end(), [](const Reranking& x) { return x.runs_written; }))
+    doc.paragraph("The friction conditions need " + std::to_string(runs) + " DEM runs, written as sweep studies in " +
+                  (in.dir.empty() ? std::string("DIR") : in.dir) +
+                  "/sensitivity/ (friction-<record>.json): millopt report DIR --run-sensitivity runs them and writes this report "
+                  "again with them. They keep the calibration's Kp(E_W) although it was fitted at the study's friction: the "
+                  "question is how the designs' E_W move, not the calibration.");
+  const std::string rest = computed == static_cast<int>(list.size()) ? "" : "; the others need what their notes name";
   doc.paragraph(computed == robust ? "Robust under every condition computed here (" + std::to_string(computed) + " of " +
-                                         std::to_string(list.size()) + "); the others need the runs their notes name."
+                                         std::to_string(list.size()) + ")" + rest + "."
                                    : "NOT robust under " + std::to_string(computed - robust) + " of the " + std::to_string(computed) +
                                          " conditions computed: the choice depends on what the study assumed.");
 }

@@ -19,6 +19,7 @@ struct Reranking {
   double log_difference = 0, log_difference_sd = 0;  // recommended against `best`, relative
   bool robust = false;              // first, or within 2 standard deviations of the first
   std::string note;
+  bool runs_written = false;        // needs runs that the report wrote as studies (friction_studies)
 };
 
 // The competitors: the recommended design and the next of its ranking (at most 10); the

@@ -5,8 +5,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <random>
 
+#include "io/journal.h"
+#include "io/record_json.h"
 #include "optimizer/design_coding.h"
 #include "report/charts.h"
 #include "report/decision.h"
@@ -237,6 +240,41 @@ TEST(Sensitivity, TheCalibrationBandCanReverseALinearRanking) {
   EXPECT_EQ(list[1].recommended_rank, 1) << "upper edge";
   EXPECT_TRUE(list[1].robust);
   EXPECT_NE(list[2].note.find("needs the calibration refitted"), std::string::npos) << list[2].note;
+}
+
+// The friction conditions read the runs --run-sensitivity makes (DIR/sensitivity/friction-<record>/,
+// one sweep per competitor): at 0.9 the recommended #12 grinds 1.5 x slower and loses its place;
+// at 0.7 nothing changes. With one competitor's runs missing the condition is not computed.
+TEST(Sensitivity, FrictionConditionsReadTheirRuns) {
+  const study::Study s = two_variable_study();
+  const auto records = grid_records(s);
+  const Decision d = decide(s, records);
+  const std::string dir = testing::TempDir() + "/friction-runs";
+  std::filesystem::remove_all(dir);
+  for (std::size_t k = 0; k < 3; ++k) {
+    const std::string run = dir + "/sensitivity/friction-" + std::to_string(d.ranking[k].index);
+    std::filesystem::create_directories(run);
+    io::Journal journal(run + "/journal.jsonl", "h");
+    for (const double mu : {0.7, 0.9}) {
+      study::Record r = *std::find_if(records.begin(), records.end(), [&](const auto& x) { return x.index == d.ranking[k].index; });
+      r.friction = mu;
+      if (r.index == 12 && mu == 0.9) r.predicted->objective *= 1.5;
+      journal.append(nlohmann::json(r));
+    }
+  }
+  const nlohmann::json resolved = {{"resolved", nlohmann::json::object()}};
+  auto list = rerankings({&s, &resolved, &records, &d, false, false, dir});
+  ASSERT_EQ(list.size(), 5u);
+  EXPECT_TRUE(list[3].computed) << list[3].note;
+  EXPECT_EQ(list[3].best, 12);
+  EXPECT_TRUE(list[3].robust);
+  EXPECT_TRUE(list[4].computed) << list[4].note;
+  EXPECT_NE(list[4].best, 12);
+  EXPECT_FALSE(list[4].robust) << "50 % slower at friction 0.9";
+  std::filesystem::remove_all(dir + "/sensitivity/friction-" + std::to_string(d.ranking[2].index));
+  list = rerankings({&s, &resolved, &records, &d, false, false, dir});
+  EXPECT_FALSE(list[3].computed);
+  EXPECT_NE(list[3].note.find("needs new runs"), std::string::npos);
 }
 
 TEST(Charts, ParetoFigureRingsTheFrontAndHistoryHasOneSeriesPerBallSize) {

@@ -12,6 +12,7 @@ trap 'rm -rf "$work"' EXIT
 fail() { echo "FAIL: $*"; exit 1; }
 
 cp -r "$results/quickstart" "$work/opt"
+rm -rf "$work/opt/sensitivity"
 cp -r "$results/sweeps/paper-60L-fin-height" "$work/sweep"
 for run in opt sweep; do
   "$millopt" report "$work/$run" > "$work/$run.log" || fail "report of $run exited $?"
@@ -27,6 +28,14 @@ done
 grep -q 'Recommended: #1, 10 mm balls, fin 6 mm, J 0.363, 0.725 Nc' "$work/opt/report.md" || fail "the quickstart's recommended design"
 grep -q 'EXTRAPOLATED' "$work/sweep/report.md" || fail "the fin-height sweep's extrapolated best point is not flagged"
 grep -q "The paper's findings and ours" "$work/sweep/report.md" || fail "no comparison with the paper"
+# The sensitivity's friction sweeps, written for --run-sensitivity: three, each naming a
+# calibration that exists from its own folder although ctest runs elsewhere than the run was made.
+studies=("$work"/opt/sensitivity/friction-*.json)
+[[ ${#studies[@]} -eq 3 ]] || fail "${#studies[@]} friction studies written, expected 3"
+for s in "${studies[@]}"; do
+  calibration=$(python3 -c 'import json, sys; print(json.load(open(sys.argv[1]))["calibration"])' "$s")
+  [[ -f $(dirname "$s")/$calibration ]] || fail "$s: its calibration $calibration does not exist from its folder"
+done
 for fig in time_vs_energy kp_vs_ew history; do
   [[ -s $work/opt/figures/$fig.png ]] || fail "optimisation figure $fig.png missing"
 done
