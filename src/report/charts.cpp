@@ -103,8 +103,11 @@ std::string record_name(int index) {
 
 std::string design_label(const study::Record& r) {
   const auto& d = r.design;
+  // The friction where a sweep varies it: else two points of a friction sweep read alike.
+  const bool friction = std::any_of(r.point.begin(), r.point.end(), [](const auto& c) { return c.variable == "friction"; });
   return number(d.ball_diameter * 1e3, 3) + " mm balls, fin " + number(d.fin_height * 1e3, 3) + " mm, J " + number(d.fill, 3) +
-         ", " + number(d.speed_fraction, 3) + " Nc" + (r.rocking ? ", rocking" : "");
+         ", " + number(d.speed_fraction, 3) + " Nc" + (r.rocking ? ", rocking" : "") +
+         (friction ? ", friction " + number(r.friction, 3) : "");
 }
 
 Shown objective_shown(const study::Study& st, const study::Record& r) {
@@ -250,11 +253,7 @@ io::PlotSpec pareto_plot(const std::vector<study::Record>& records, const std::v
     const study::Record& r = *at.at(i);
     ring.x.push_back(grinding_hours(r).value);
     ring.y.push_back(specific_energy_of(r).value);
-    const auto& d = r.design;
-    spec.labels.push_back({ring.x.back(), ring.y.back(),
-                           record_name(i) + ": " + number(d.ball_diameter * 1e3, 3) + " mm, fin " +
-                               number(d.fin_height * 1e3, 3) + " mm, J " + number(d.fill, 2) + ", " +
-                               number(d.speed_fraction, 2) + " Nc"});
+    spec.labels.push_back({ring.x.back(), ring.y.back(), record_name(i)});  // short: neighbours on the front stay apart
   }
   edge.x = ring.x;
   edge.y = ring.y;

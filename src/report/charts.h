@@ -44,7 +44,8 @@ Shown throughput_of(const study::Record& r);  // [kg/h]; its error the time's re
 std::string shown(const study::Record& r, const Shown& s);
 // "#12": a record by its journal index.
 std::string record_name(int index);
-// "10 mm balls, fin 6 mm, J 0.363, 0.725 Nc", and ", rocking" for a rocking mill.
+// "10 mm balls, fin 6 mm, J 0.363, 0.725 Nc", and ", rocking" for a rocking mill, ", friction
+// 0.3" where the record's sweep varies the friction.
 std::string design_label(const study::Record& r);
 // The objective of a record in the units the report shows (grinding time in hours; throughput
 // a positive kg/h), with its error; and the unit's label ("grinding time [h]").
@@ -89,7 +90,8 @@ io::PlotSpec cross_section(const io::ChargeSnapshot& charge, double pot_diameter
 // The trade-off between grinding time and specific energy: every evaluated design with both
 // errors, coloured by drive power (specific energy = power x time / powder mass, so designs of
 // one power lie on one line through the origin), infeasible ones apart, and the non-dominated
-// designs `front` (record indices) ringed, joined and labelled with their parameters.
+// designs `front` (record indices) ringed, joined and labelled with their record names (the
+// report's table beside it gives their parameters).
 io::PlotSpec pareto_plot(const std::vector<study::Record>& records, const std::vector<int>& front);
 
 // The objective of each evaluation in the report's units against its index, one series per ball

@@ -195,7 +195,14 @@ void add_tradeoff_figures(ReportDocument& doc, Figures& fig, const study::Study&
                 (names.empty() ? std::string("none") : names) + ".");
   doc.figure(fig.draw("time_vs_energy", pareto_plot(with, front)),
              "Specific energy against grinding time, every evaluation with a prediction, coloured by drive power; the Pareto "
-             "front ringed and labelled with its designs");
+             "front ringed and labelled with its records");
+  std::vector<std::vector<std::string>> rows;
+  for (int i : front) {
+    const auto r = std::find_if(with.begin(), with.end(), [&](const auto& x) { return x.index == i; });
+    rows.push_back({record_name(i), design_label(*r), shown(*r, grinding_hours(*r)), shown(*r, specific_energy_of(*r)),
+                    shown(*r, power_of(*r)), shown(*r, throughput_of(*r))});
+  }
+  doc.table({"non-dominated", "design", "grinding time [h]", "specific energy [kWh/t]", "power [W]", "throughput [kg/h]"}, rows);
 
   // Kp(E_W): where the study's designs fall on the calibration.
   const auto& rel = st.relation;

@@ -277,6 +277,19 @@ TEST(Sensitivity, FrictionConditionsReadTheirRuns) {
   EXPECT_NE(list[3].note.find("needs new runs"), std::string::npos);
 }
 
+// Two points of a friction sweep differ in nothing else: the label must say so.
+TEST(Charts, DesignLabelNamesTheFrictionWhereASweepVariesIt) {
+  study::Record r;
+  r.design = {0.01, 0.006, 0.363, 0.725};
+  r.friction = 0.3;
+  EXPECT_EQ(design_label(r), "10 mm balls, fin 6 mm, J 0.363, 0.725 Nc");
+  r.point = {{"speed_fraction", 0.725, ""}, {"friction", 0.3, ""}};
+  EXPECT_EQ(design_label(r), "10 mm balls, fin 6 mm, J 0.363, 0.725 Nc, friction 0.3");
+  r.rocking = true;
+  r.point = {{"motion", 1, "rocking"}};
+  EXPECT_EQ(design_label(r), "10 mm balls, fin 6 mm, J 0.363, 0.725 Nc, rocking");
+}
+
 TEST(Charts, ParetoFigureRingsTheFrontAndHistoryHasOneSeriesPerBallSize) {
   const study::Study s = two_variable_study();
   auto records = grid_records(s);
@@ -289,7 +302,7 @@ TEST(Charts, ParetoFigureRingsTheFrontAndHistoryHasOneSeriesPerBallSize) {
   EXPECT_EQ(ring->x.size(), 2u);
   EXPECT_DOUBLE_EQ(ring->x[1], records[3].predicted->grinding_time / 3600);
   ASSERT_EQ(p.labels.size(), 2u);
-  EXPECT_EQ(p.labels[1].text.rfind("#3: 20 mm, fin 0 mm", 0), 0u) << p.labels[1].text;
+  EXPECT_EQ(p.labels[1].text, "#3");
   const io::PlotSpec h = history_plot(s, records);
   ASSERT_GE(h.series.size(), 3u);
   EXPECT_EQ(h.series[0].title, "10 mm balls");

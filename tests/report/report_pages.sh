@@ -28,6 +28,8 @@ done
 grep -q 'Recommended: #1, 10 mm balls, fin 6 mm, J 0.363, 0.725 Nc' "$work/opt/report.md" || fail "the quickstart's recommended design"
 grep -q 'EXTRAPOLATED' "$work/sweep/report.md" || fail "the fin-height sweep's extrapolated best point is not flagged"
 grep -q "The paper's findings and ours" "$work/sweep/report.md" || fail "no comparison with the paper"
+grep -q '^| #1 | 10 mm balls, fin 6 mm, J 0.363, 0.725 Nc | 3.3 ± 0.2 | 20.1 ± 1.2 |' "$work/opt/report.md" ||
+  fail "the quickstart's Pareto front (#1 alone) is not tabled with its parameters"
 # The sensitivity's friction sweeps, written for --run-sensitivity: three, each naming a
 # calibration that exists from its own folder although ctest runs elsewhere than the run was made.
 studies=("$work"/opt/sensitivity/friction-*.json)
