@@ -23,14 +23,17 @@ millopt_add_test(dem_engine_test LABELS engine
 millopt_add_test(mill_test LABELS mill
   SOURCES mill/mill_kinematics_test.cpp mill/impact_ledger_test.cpp mill/mill_run_test.cpp mill/convergence_test.cpp
           mill/periodic_slice_test.cpp
-          mill/end_correction_test.cpp mill/pot_walls_test.cpp mill/checkpoint_test.cpp
+          mill/end_correction_test.cpp mill/pot_walls_test.cpp mill/checkpoint_test.cpp mill/impact_energy_test.cpp
   LIBS millopt_mill)
+# The OpenMP code at 3 threads on short runs; CI also builds it alone with ThreadSanitizer.
+millopt_add_test(race_test LABELS mill SOURCES mill/race_test.cpp LIBS millopt_mill)
 
 add_test(NAME cli.bad_scene_inputs
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/bad_inputs.sh $<TARGET_FILE:millopt> ${CMAKE_CURRENT_SOURCE_DIR}/inputs/bad)
 set_tests_properties(cli.bad_scene_inputs PROPERTIES LABELS "cli")
 millopt_add_test(io_test LABELS io
   SOURCES io/shipped_scenes_test.cpp io/study_json_test.cpp io/journal_test.cpp io/sweep_study_test.cpp
+          io/scene_round_trip_test.cpp
   LIBS millopt_io)
 target_compile_definitions(io_test PRIVATE MILLOPT_STUDIES_DIR="${CMAKE_SOURCE_DIR}/studies")
 millopt_add_test(grinding_test LABELS physics
@@ -80,6 +83,9 @@ set_tests_properties(report.pages PROPERTIES LABELS "report" TIMEOUT 300)
 add_test(NAME report.sensitivity_runs
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/report/sensitivity_runs.sh $<TARGET_FILE:millopt> ${CMAKE_SOURCE_DIR}/results)
 set_tests_properties(report.sensitivity_runs PROPERTIES LABELS "slow" TIMEOUT 900)
+add_test(NAME cli.optimize_answer
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/optimize_answer.sh $<TARGET_FILE:millopt> ${CMAKE_CURRENT_SOURCE_DIR}/inputs)
+set_tests_properties(cli.optimize_answer PROPERTIES LABELS "cli" TIMEOUT 600)
 add_test(NAME cli.write_failure COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/write_failure.sh $<TARGET_FILE:millopt> ${CMAKE_CURRENT_SOURCE_DIR}/inputs)
 set_tests_properties(cli.write_failure PROPERTIES LABELS "cli" TIMEOUT 300)
 add_test(NAME cli.parallel COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/parallel.sh $<TARGET_FILE:millopt> ${CMAKE_CURRENT_SOURCE_DIR}/inputs)

@@ -12,10 +12,13 @@ numbers() { python3 -c "
 import json, sys
 for line in open(sys.argv[1]):
     r = json.loads(line); r.pop('wall_time', None); print(json.dumps(r, sort_keys=True))" "$1"; }
-best_of() { python3 -c "import json,sys; b=json.load(open(sys.argv[1])); print(json.dumps([b['design'], b['objective']]))" "$1"; }
+# The recommended design and its objective; prints nothing (and fails) when best.json is missing
+# or has no recommendation, so that two missing answers never compare equal.
+best_of() { python3 -c "import json,sys; b=json.load(open(sys.argv[1]))['recommended']; print(json.dumps([b['design'], b['objective']], sort_keys=True))" "$1" 2>/dev/null; }
 
 "$millopt" optimize "$study" --out "$work/full" > "$work/full.log" 2>&1
-check "uninterrupted run exits 0 ($(tail -2 "$work/full.log"))" '[[ $? -eq 0 ]]'
+rc=$?  # taken at once: the $(tail ...) in the check's message would reset $?
+check "uninterrupted run exits 0 (got $rc: $(tail -2 "$work/full.log"))" '[[ $rc -eq 0 ]]'
 evaluations=$(($(wc -l < "$work/full/journal.jsonl") - 1))
 check "the run made evaluations ($evaluations)" '[[ $evaluations -ge 4 ]]'
 
@@ -31,10 +34,14 @@ for delay in ${delays#* }; do
   pid=$!; sleep "$delay"; kill -9 $pid 2>/dev/null; wait $pid 2>/dev/null
 done
 "$millopt" optimize "$study" --out "$work/killed" --resume > "$work/resume.log" 2>&1
-check "final resume exits 0 ($(tail -2 "$work/resume.log"))" '[[ $? -eq 0 ]]'
+rc=$?
+check "final resume exits 0 (got $rc: $(tail -2 "$work/resume.log"))" '[[ $rc -eq 0 ]]'
 check "resumed journal equals the uninterrupted one, each evaluation once" \
   'cmp -s <(numbers "$work/full/journal.jsonl") <(numbers "$work/killed/journal.jsonl")'
-check "same best design" '[[ "$(best_of "$work/full/best.json")" == "$(best_of "$work/killed/best.json")" ]]'
+best_full=$(best_of "$work/full/best.json"); best_killed=$(best_of "$work/killed/best.json")
+check "best.json of the uninterrupted run has a design and objective" '[[ -n $best_full ]]'
+check "best.json of the resumed run has a design and objective" '[[ -n $best_killed ]]'
+check "same best design ($best_full against $best_killed)" '[[ -n $best_full && $best_full == "$best_killed" ]]'
 
 # A torn last line (power cut mid-write) is dropped on resume.
 cp -r "$work/full" "$work/torn"
@@ -51,7 +58,8 @@ check "SIGINT says how to resume" 'grep -q -- "--resume" "$work/int.log"'
 
 # An existing journal is not overwritten without --resume.
 "$millopt" optimize "$study" --out "$work/full" > "$work/again.log" 2>&1
-check "existing journal refused without --resume" '[[ $? -eq 2 ]] && grep -q "pass --resume" "$work/again.log"'
+rc=$?
+check "existing journal refused without --resume (got $rc)" '[[ $rc -eq 2 ]] && grep -q "pass --resume" "$work/again.log"'
 
 # Invalid studies: exit 2, message names the path, nothing written.
 sed 's/"LN_BOBYQA"/"LN_BOBYQAA"/' "$study" > "$(dirname "$study")/.bad-study-$$.json"

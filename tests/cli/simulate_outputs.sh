@@ -18,10 +18,48 @@ JSON
 rc=$?
 check "stability figures in summary.json" "grep -q '\"steps_per_contact\"' '$work/out/summary.json'"
 check "tiny scene exits 0 (got $rc: $(tail -2 "$work/log"))" '[[ $rc -eq 0 ]]'
-for key in specific_impact_energy specific_impact_energy_stderr collisions collision_rate power power_stderr balls \
-           time_step steps sampled_time wall_time particle_steps_per_second scene provenance collision_energy_spectrum; do
-  check "summary.json has $key" "grep -q '\"$key\"' '$work/out/summary.json'"
+for key in specific_impact_energy_stderr collision_rate power power_stderr wall_time particle_steps_per_second provenance; do
+  check "summary.json has $key" "python3 -c 'import json,sys; sys.exit(\"$key\" not in json.load(open(sys.argv[1])))' '$work/out/summary.json'"
 done
+# The values, from the scene's own numbers (50 g of powder, 30 balls, 0.8 N_c of an 80 mm pot,
+# 0.2 + 2 revolutions after settling) and sums over summary.json's own parts.
+cat > "$work/values.py" <<'PY'
+import json, math, sys
+s = json.load(open(sys.argv[1]))
+failed = []
+def expect(ok, what):
+    if not ok: failed.append(what)
+def close(a, b, rel):
+    return abs(a - b) <= rel * max(abs(a), abs(b))
+expect(s['balls'] == 30 and s['scene']['balls']['count'] == 30, 'ball count 30, got %s' % s['balls'])
+# Eq. 10: E_W = sum of impact energies / (powder mass x sampled time).
+W, T = 0.05, s['sampled_time']
+expect(s['impact_energy_total'] > 0, 'impact energy %g > 0' % s['impact_energy_total'])
+expect(close(s['specific_impact_energy'], s['impact_energy_total'] / (W * T), 1e-9),
+       'E_W %g = impact energy / (W T) = %g' % (s['specific_impact_energy'], s['impact_energy_total'] / (W * T)))
+expect(close(s['specific_impact_energy'], s['specific_impact_energy_normal'], 1e-12), 'E_W with the normal speed by default')
+expect(s['specific_impact_energy_full'] >= s['specific_impact_energy_normal'], 'full relative speed >= its normal part')
+expect(close(sum(s['impact_energy_by_kind'].values()), s['impact_energy_total'], 1e-9), 'energy by kind sums to the total')
+expect(close(sum(b['energy'] for b in s['collision_energy_spectrum']), s['impact_energy_total'], 1e-9), 'spectrum energy sums to the total')
+n = s['collisions_total']
+expect(n > 0, 'collisions %d > 0' % n)
+expect(sum(s['collisions'].values()) == n, 'collisions by kind sum to the total')
+expect(sum(b['collisions'] for b in s['batches']) == n, 'collisions of the batches sum to the total')
+expect(sum(b['collisions'] for b in s['collision_energy_spectrum']) == n, 'spectrum counts sum to the total')
+expect(close(s['collision_rate_total'], n / T, 1e-9), 'collision rate = collisions / sampled time')
+# Sampled time: 2 revolutions at 0.8 N_c, N_c = (60 / pi) sqrt(g / (2 D)) rpm (Eq. 11), to a step.
+period = 60 / (0.8 * 60 / math.pi * math.sqrt(9.80665 / (2 * 0.08)))
+dt = s['time_step']
+expect(abs(T - 2 * period) <= 2 * dt, 'sampled time %g = 2 revolutions %g' % (T, 2 * period))
+expect(len(s['batches']) == 2 and all(abs(b['duration'] - period) <= dt for b in s['batches']), 'two batches of a revolution')
+expect(close(s['specific_impact_energy'], sum(b['specific_impact_energy'] for b in s['batches']) / 2, 1e-9), 'E_W the batch mean')
+expect(close(dt, s['stability']['auto_time_step'], 1e-12), 'time step the auto step')
+expect(abs(s['steps'] * dt - (s['settle_time'] + 2.2 * period)) <= 3 * dt, 'steps cover settling, 0.2 + 2 revolutions')
+expect(s['settle_time'] >= 0.05, 'settled at least 0.05 s')
+for f in failed: print('  ' + f)
+sys.exit(1 if failed else 0)
+PY
+check "summary.json values agree with the scene and with each other" "python3 '$work/values.py' '$work/out/summary.json'"
 check "no NaN in summary.json (written as null)" "! grep -q 'null' '$work/out/summary.json'"
 check "two CSV snapshots" '[[ $(ls "$work/out/snapshots/"*.csv 2>/dev/null | wc -l) -eq 2 ]]'
 check "CSV has 30 balls" '[[ $(grep -vc "^[#b]" "$work/out/snapshots/snapshot_0000.csv") -eq 30 ]]'

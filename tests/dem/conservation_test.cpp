@@ -49,7 +49,8 @@ void check_energy(double dt, double tolerance) {
   Engine<Law, PlaneWalls, NullImpactSink> engine(s, c, p, walls, sink);
   const double e0 = total_energy<Law>(p, c, box, g);
   engine.run(static_cast<long>(0.05 / dt));
-  EXPECT_GT(engine.tensile_clamps(), -1);
+  // Without damping the normal force is the spring's alone, never tensile: the clamp never acts.
+  EXPECT_EQ(engine.tensile_clamps(), 0) << "dt " << dt;
   const double e1 = total_energy<Law>(p, c, box, g);
   EXPECT_NEAR(e1 / e0, 1.0, tolerance) << "dt " << dt;
 }
@@ -65,6 +66,43 @@ TEST(Conservation, EnergyWithoutDampingOrFriction) {
   check_energy<SinglePrecision<HertzMindlin>>(1e-6, 5e-4);
 }
 
+// Two balls in free space (no walls, no gravity), stepped at 1 us; the tensile clamps counted.
+template <class Law>
+long run_pair(Particles& p, const ContactParams& c, testing::CountingSink& sink, long steps) {
+  PlaneWalls none({}, c, p.size());
+  EngineSettings s;
+  s.time_step = 1e-6;
+  s.gravity = Vec3::Zero();
+  Engine<Law, PlaneWalls, testing::CountingSink> engine(s, c, p, none, sink);
+  engine.run(steps);
+  return engine.tensile_clamps();
+}
+
+// The clamp's counter, against the undamped case above: a critically damped head-on collision
+// ends with the dashpot pulling (the force would turn tensile before the balls part), so the
+// clamp acts on some of its steps; without damping it never does.
+template <class Law>
+long clamps_in_collision(double damping_ratio) {
+  Particles p;
+  p.add_sphere(Vec3(-0.01, 0, 0), 0.0075, 3452);
+  p.add_sphere(Vec3(0.01, 0, 0), 0.0075, 3452);
+  p.set_velocity(0, Vec3(0.5, 0, 0));
+  p.set_velocity(1, Vec3(-0.5, 0, 0));
+  testing::CountingSink sink;
+  const long clamps = run_pair<Law>(
+      p, make_contact_params(testing::table1_material(), testing::table1_material(), 0.0, damping_ratio), sink, 20000);
+  EXPECT_EQ(sink.count, 1) << "one collision";
+  EXPECT_GT((p.x[1] - p.x[0]) * (p.vx[1] - p.vx[0]), 0.0) << "the balls have parted";
+  return clamps;
+}
+
+TEST(Conservation, TensileClampActsOnlyWithDamping) {
+  EXPECT_EQ(clamps_in_collision<LinearVoigt>(0.0), 0);
+  EXPECT_GT(clamps_in_collision<LinearVoigt>(1.0), 0);
+  EXPECT_EQ(clamps_in_collision<HertzMindlin>(0.0), 0);
+  EXPECT_GT(clamps_in_collision<HertzMindlin>(1.0), 0);
+}
+
 template <class Law>
 void check_momentum() {
   Particles p;
@@ -74,12 +112,7 @@ void check_momentum() {
   p.set_velocity(1, Vec3(-0.5, 0.2, 0.3));
   p.set_angular_velocity(0, Vec3(10, 0, 50));
   const ContactParams c = make_contact_params(testing::table1_material(), testing::table1_material(), 0.8, 0.3);
-  PlaneWalls none({}, c, p.size());
   testing::CountingSink sink;
-  EngineSettings s;
-  s.time_step = 1e-6;
-  s.gravity = Vec3::Zero();
-  Engine<Law, PlaneWalls, testing::CountingSink> engine(s, c, p, none, sink);
   auto momentum = [&] { return Vec3(p.mass[0] * p.velocity(0) + p.mass[1] * p.velocity(1)); };
   auto angular = [&] {
     Vec3 L = Vec3::Zero();
@@ -91,7 +124,7 @@ void check_momentum() {
   double L_scale = 0;  // magnitude of the individual terms, the scale of round-off and residue
   for (std::size_t i = 0; i < 2; ++i)
     L_scale += (p.mass[i] * p.position(i).cross(p.velocity(i))).norm() + p.angular_velocity(i).norm() / p.inv_inertia[i];
-  engine.run(40000);
+  run_pair<Law>(p, c, sink, 40000);
   ASSERT_EQ(sink.count, 1) << "the balls must have collided once";
   EXPECT_LT((momentum() - P0).norm(), 1e-14);
   // Contact torques act at the surface, not the overlap midpoint: an O(overlap/r) residue.

@@ -31,7 +31,13 @@ MillScene with_auto_step(MillScene s) {
   return s;
 }
 
-// Runs the scene at its auto step and checks what every case must satisfy.
+// Runs the scene at its auto step and checks what every case must satisfy, with bounds tighter
+// than run_mill's own stops (any run that returns meets those): the overlap within what the
+// stability analysis expects before the run (the undamped overlap at the largest impact speed),
+// the travel per step and the energy balance of the sampled window within the warning limits.
+// (Batch by batch the balance can pass the warning limit: a nearly elastic charge, e = 0.99, in
+// its second quarter revolution after spin-up reached 0.07-0.16 over four seeds, its window
+// 0.03-0.06.)
 MillResult run_sane(MillScene s, const char* name) {
   s = with_auto_step(s);
   const StabilityReport st = analyse_stability(s);
@@ -41,9 +47,9 @@ MillResult run_sane(MillScene s, const char* name) {
   EXPECT_TRUE(std::isfinite(r.specific_impact_energy.mean) && std::isfinite(r.specific_impact_energy.stderr_)) << name;
   EXPECT_TRUE(std::isfinite(r.power.mean) && std::isfinite(r.power.stderr_)) << name;
   EXPECT_GE(r.specific_impact_energy.mean, 0.0) << name;
-  EXPECT_LT(r.max_overlap_ratio, stop_overlap_ratio) << name;
+  EXPECT_LE(r.max_overlap_ratio, st.expected_overlap_ratio) << name;
   EXPECT_LT(r.max_step_travel, warn_step_travel) << name;
-  for (const auto& b : r.batches) EXPECT_LT(b.energy.relative_error(), stop_energy_error) << name;
+  EXPECT_LT(r.energy_balance.relative_error(), warn_energy_error) << name;
   return r;
 }
 
@@ -181,19 +187,44 @@ TEST(Extreme, FrictionAndRestitutionAtTheirBounds) {
   }
 }
 
-TEST(Extreme, RockingAmplitudeZeroIsTumblingAndSixtyDegreesRuns) {
+// Amplitude 0 takes the tumbling step (run_mill picks it), so the swing arithmetic is checked with
+// a tiny amplitude instead: 1e-4 rad, with swings as long as a revolution so that both runs
+// sample the same windows. The swing drive then does work of order A 2 pi f / Omega of the
+// tumbling drive's (1e-4 here), and E_W and the power agree with the tumbling run's within their
+// combined standard errors (3 sigma): a chaotic charge does not repeat a trajectory.
+TEST(Extreme, RockingAtATinyAmplitudeIsTumblingAndSixtyDegreesRuns) {
   MillScene tumbling = small_pot();
-  MillScene flat = tumbling;
-  flat.rocking = Rocking{0.0, 0.2};
+  tumbling.run.sample_revolutions = 8;
+  MillScene tiny = tumbling;
+  tiny.rocking = Rocking{1e-4, (1 - 1e-6) * tumbling.speed_rpm / 60.0};  // ceil(8 x period / swing) = 8
   const MillResult a = run_sane(tumbling, "tumbling");
-  const MillResult b = run_sane(flat, "amplitude 0");
-  EXPECT_EQ(a.specific_impact_energy.mean, b.specific_impact_energy.mean) << "amplitude 0 is the tumbling step";
+  const MillResult b = run_sane(tiny, "amplitude 1e-4 rad");
+  ASSERT_EQ(b.batches.size(), a.batches.size());
+  EXPECT_NE(b.swing_power.stderr_, 0.0) << "the swing drive ran";
+  EXPECT_LT(std::abs(b.swing_power.mean), 1e-3 * a.power.mean) << "and did almost no work";
+  const auto agree = [](const Estimate& x, const Estimate& y) {
+    return std::abs(x.mean - y.mean) <= 3.0 * std::hypot(x.stderr_, y.stderr_);
+  };
+  EXPECT_TRUE(agree(a.specific_impact_energy, b.specific_impact_energy))
+      << a.specific_impact_energy.mean << " +- " << a.specific_impact_energy.stderr_ << " against "
+      << b.specific_impact_energy.mean << " +- " << b.specific_impact_energy.stderr_;
+  EXPECT_TRUE(agree(a.power, b.power)) << a.power.mean << " +- " << a.power.stderr_ << " against " << b.power.mean << " +- "
+                                       << b.power.stderr_;
+  // 60 degrees at 60 swings per minute (shorter swings than the paper's 12 per minute, so that a
+  // whole swing is sampled in a second), in two batches of half a swing: the swing drive feeds
+  // the charge in each half, and its work is a large part of the pot's (about 40 %, measured),
+  // far beyond the energy balance's residual: the balance closes only with the swing drive's work
+  // counted, and with the right sign.
   MillScene steep = tumbling;
-  steep.rocking = Rocking{60.0 * M_PI / 180.0, 0.2};
-  steep.run.sample_revolutions = 2;
-  steep.run.batch_revolutions = 0.05;  // batches are swing periods: 5 s each at 12 spm
+  steep.rocking = Rocking{60.0 * M_PI / 180.0, 1.0};
+  steep.run.sample_revolutions = 2;  // ceil(2 revolutions / swing period) = 2 batches
+  steep.run.batch_revolutions = 0.5;  // of a swing period
   const MillResult r = run_sane(steep, "amplitude 60 deg");
-  EXPECT_GT(r.swing_power.stderr_ + std::abs(r.swing_power.mean), 0.0) << "the swing drive does work";
+  ASSERT_EQ(r.batches.size(), 2u);
+  for (const auto& batch : r.batches) EXPECT_GT(batch.swing_power, 0.0) << "the swing drive does work";
+  const double swing_work = r.swing_power.mean * r.sampled_time;
+  EXPECT_GT(swing_work, 0.2 * r.energy_balance.pot_work);
+  EXPECT_GT(swing_work, 3.0 * std::abs(r.energy_balance.residual())) << "the balance needs the swing drive's work";
 }
 
 }  // namespace

@@ -16,6 +16,13 @@ dem::Vec3 to_world(const MillScene& s, const Snapshot& snap, std::size_t i) {
   return {std::cos(phi) * p.x() - std::sin(phi) * p.y(), std::sin(phi) * p.x() + std::cos(phi) * p.y(), p.z()};
 }
 
+// Two runs' estimates agree when their means differ by at most 3 combined standard errors.
+::testing::AssertionResult agree(const char* what, const Estimate& a, const Estimate& b) {
+  if (std::abs(a.mean - b.mean) <= 3.0 * std::hypot(a.stderr_, b.stderr_)) return ::testing::AssertionSuccess();
+  return ::testing::AssertionFailure() << what << ": " << a.mean << " +- " << a.stderr_ << " against " << b.mean << " +- "
+                                       << b.stderr_;
+}
+
 std::vector<double> snapshot_times(const MillScene& s, int count) {
   std::vector<double> t;
   const double from = s.run.warmup_revolutions * s.revolution_period();
@@ -101,22 +108,27 @@ TEST(MillRun, FinsLiftBallsThatASmoothFrictionlessWallWouldNot) {
   EXPECT_GT(fraction_above_axis(true), 0.01);
 }
 
+// Two runs of one scene on one thread count: the same numbers to the last bit.
+void expect_identical(const MillResult& a, const MillResult& b) {
+  EXPECT_EQ(a.specific_impact_energy.mean, b.specific_impact_energy.mean);
+  EXPECT_EQ(a.power.mean, b.power.mean);
+  EXPECT_EQ(a.totals.total_collisions(), b.totals.total_collisions());
+  EXPECT_GT(a.totals.collisions[static_cast<int>(dem::ContactKind::ball_fin)], 0);
+}
+
 TEST(MillRun, SameSeedAndThreadsGiveIdenticalResults) {
   MillScene s = testing::lab_scene(100, 0.8, true);
   s.run.threads = 2;
   s.run.settle_time = 0.1;
   s.run.warmup_revolutions = 0.2;
   const MillResult a = run_mill(s), b = run_mill(s);
-  EXPECT_EQ(a.specific_impact_energy.mean, b.specific_impact_energy.mean);
-  EXPECT_EQ(a.power.mean, b.power.mean);
-  EXPECT_EQ(a.totals.total_collisions(), b.totals.total_collisions());
-  EXPECT_GT(a.totals.collisions[static_cast<int>(dem::ContactKind::ball_fin)], 0);
+  expect_identical(a, b);
   s.run.seed = 2;
   EXPECT_NE(run_mill(s).totals.total_collisions(), a.totals.total_collisions()) << "the seed changes the packing";
 }
 
-// A different thread count sums the forces in another order, so the trajectory differs; the
-// statistics must not: E_W and power agree within their combined standard errors (3 sigma).
+// A different thread count may sum the forces in another order, so the trajectory may differ;
+// the statistics must not: E_W and power agree within their combined standard errors (3 sigma).
 TEST(MillRun, OneAndTwoThreadsGiveTheSameStatistics) {
   MillScene s = testing::lab_scene(100, 0.8, true);
   s.run.settle_time = 0.1;
@@ -126,14 +138,43 @@ TEST(MillRun, OneAndTwoThreadsGiveTheSameStatistics) {
   const MillResult one = run_mill(s);
   s.run.threads = 2;
   const MillResult two = run_mill(s);
-  const auto agree = [](const Estimate& a, const Estimate& b) {
-    return std::abs(a.mean - b.mean) <= 3.0 * std::hypot(a.stderr_, b.stderr_);
+  EXPECT_TRUE(agree("E_W", one.specific_impact_energy, two.specific_impact_energy));
+  EXPECT_TRUE(agree("power", one.power, two.power));
+}
+
+// Three threads (a thread with neighbours on both sides, whose halo it receives and passes on)
+// with E_W taken from the full relative speed: the same thread count repeats a run bit for bit,
+// and against one thread the statistics (E_W, power, collision rate) agree within 3 combined
+// standard errors of their batch means. E_W is the full-speed one and never below its normal part.
+TEST(MillRun, ThreeThreadsWithTheFullImpactSpeedAgreeWithOneThread) {
+  MillScene s = testing::lab_scene(60, 0.8, true);
+  s.run.impact_speed = ImpactSpeed::full;
+  s.run.threads = 3;
+  s.run.settle_time = 0.1;
+  s.run.warmup_revolutions = 0.1;
+  s.run.batch_revolutions = 0.25;
+  MillScene quick = s;
+  quick.run.sample_revolutions = 2;
+  expect_identical(run_mill(quick), run_mill(quick));
+
+  s.run.sample_revolutions = 12;  // 3 revolutions in batches of a quarter
+  const MillResult three = run_mill(s);
+  EXPECT_EQ(three.specific_impact_energy.mean, three.specific_impact_energy_full.mean) << "E_W with the full speed";
+  for (const auto& b : three.batches) EXPECT_GE(b.specific_impact_energy_full, b.specific_impact_energy_normal);
+  s.run.threads = 1;
+  const MillResult one = run_mill(s);
+  EXPECT_TRUE(agree("E_W", one.specific_impact_energy, three.specific_impact_energy));
+  EXPECT_TRUE(agree("power", one.power, three.power));
+  const auto collision_rate = [](const MillResult& r) {  // mean and standard error over the batches [1/s]
+    Estimate e;
+    const double n = static_cast<double>(r.batches.size());
+    for (const auto& b : r.batches) e.mean += static_cast<double>(b.collisions) / b.duration / n;
+    double ss = 0;
+    for (const auto& b : r.batches) ss += std::pow(static_cast<double>(b.collisions) / b.duration - e.mean, 2);
+    e.stderr_ = std::sqrt(ss / (n - 1) / n);
+    return e;
   };
-  EXPECT_NE(one.totals.total_collisions(), two.totals.total_collisions()) << "the trajectories differ";
-  EXPECT_TRUE(agree(one.specific_impact_energy, two.specific_impact_energy))
-      << one.specific_impact_energy.mean << " +- " << one.specific_impact_energy.stderr_ << " against "
-      << two.specific_impact_energy.mean << " +- " << two.specific_impact_energy.stderr_;
-  EXPECT_TRUE(agree(one.power, two.power)) << one.power.mean << " against " << two.power.mean;
+  EXPECT_TRUE(agree("collisions per second", collision_rate(one), collision_rate(three)));
 }
 
 }  // namespace

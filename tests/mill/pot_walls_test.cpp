@@ -46,6 +46,21 @@ void clear_forces(dem::Particles& p) {
   for (auto* f : {&p.fx, &p.fy, &p.fz, &p.tx, &p.ty, &p.tz}) std::fill(f->begin(), f->end(), 0.0);
 }
 
+// Forces and torques on the first n balls of `p` against a reference, to round-off of the largest force.
+template <class Forces>
+void expect_same_forces(const Forces& p, const Forces& ref, std::size_t n, double r) {
+  double scale = 0.0;
+  for (std::size_t i = 0; i < n; ++i) scale = std::max(scale, std::abs(ref.fx[i]) + std::abs(ref.fy[i]) + std::abs(ref.fz[i]));
+  for (std::size_t i = 0; i < n; ++i) {
+    EXPECT_NEAR(p.fx[i], ref.fx[i], 1e-12 * scale) << i;
+    EXPECT_NEAR(p.fy[i], ref.fy[i], 1e-12 * scale) << i;
+    EXPECT_NEAR(p.fz[i], ref.fz[i], 1e-12 * scale) << i;
+    EXPECT_NEAR(p.tx[i], ref.tx[i], 1e-12 * scale * r) << i;
+    EXPECT_NEAR(p.ty[i], ref.ty[i], 1e-12 * scale * r) << i;
+    EXPECT_NEAR(p.tz[i], ref.tz[i], 1e-12 * scale * r) << i;
+  }
+}
+
 TEST(PotWalls, ShellContactsAreThoseOfTheContactGeometryInAnyPose) {
   // A rocking pot caught mid-swing, so that its frame is a general rotation. Two evaluations at the
   // same pose: the second starts from the springs the first left.
@@ -89,21 +104,203 @@ TEST(PotWalls, ShellContactsAreThoseOfTheContactGeometryInAnyPose) {
   }
   ASSERT_GT(touching, 100);
   ASSERT_LT(touching, 250) << "some balls must be clear of the shell";
-  double scale = 0.0;
-  for (std::size_t i = 0; i < n; ++i) scale = std::max(scale, std::abs(ref.fx[i]) + std::abs(ref.fy[i]) + std::abs(ref.fz[i]));
-  for (std::size_t i = 0; i < n; ++i) {
-    EXPECT_NEAR(p.fx[i], ref.fx[i], 1e-12 * scale) << i;
-    EXPECT_NEAR(p.fy[i], ref.fy[i], 1e-12 * scale) << i;
-    EXPECT_NEAR(p.fz[i], ref.fz[i], 1e-12 * scale) << i;
-    EXPECT_NEAR(p.tx[i], ref.tx[i], 1e-12 * scale * r) << i;
-    EXPECT_NEAR(p.ty[i], ref.ty[i], 1e-12 * scale * r) << i;
-    EXPECT_NEAR(p.tz[i], ref.tz[i], 1e-12 * scale * r) << i;
-  }
+  expect_same_forces(p, ref, n, r);
   const ImpactTotals got = ledger.take(), want = ref_ledger.take();
   EXPECT_EQ(got.collisions[1], touching) << "each contact starts once";
   EXPECT_EQ(got.collisions[1], want.collisions[1]);
   EXPECT_NEAR(got.energy_full[1], want.energy_full[1], 1e-12 * want.energy_full[1]);
   EXPECT_NEAR(walls.take_power().tumbling, ref_power, 1e-12 * std::abs(ref_power) + 1e-15);
+}
+
+// The pot's fins and end plates as plain geometry, in the world frame for the pose `q` (pot frame
+// -> world), written apart from PotWalls: each end plate a plane through the pot axis' end, each
+// fin the slab {u >= R - h, |s| <= w/2} in its own radial (u) and tangential (s) directions (a
+// centre inside the pot never reaches the slab's far side). The shell as in
+// cylinder_inside_contact, for the balls that touch it too. In the order PotWalls adds a ball's
+// contacts (shell, plate -z, plate +z, fins), with its history slots.
+struct PlainContact {
+  dem::SurfaceContact contact;
+  std::size_t slot;
+  dem::ContactKind kind;
+};
+std::vector<PlainContact> plain_contacts(const PotGeometry& pot, const Mat3& q, const Vec3& x, double r) {
+  std::vector<PlainContact> out;
+  const Vec3 axis = q * Vec3::UnitZ();
+  const double R = pot.radius(), z = axis.dot(x), hl = 0.5 * pot.length;
+  const Vec3 off_axis = x - z * axis;
+  const double rho = off_axis.norm();
+  if (rho + r > R) out.push_back({{-off_axis / rho, rho + r - R, R * off_axis / rho + z * axis}, 0, dem::ContactKind::ball_wall});
+  if (const double gap = z + hl; gap < r) out.push_back({{axis, r - gap, x - gap * axis}, 1, dem::ContactKind::ball_wall});
+  if (const double gap = hl - z; gap < r) out.push_back({{-axis, r - gap, x + gap * axis}, 2, dem::ContactKind::ball_wall});
+  for (int k = 0; k < pot.fins.count; ++k) {
+    const double a = pot.fin_angle(k);
+    const Vec3 eu = q * Vec3(std::cos(a), std::sin(a), 0), es = q * Vec3(-std::sin(a), std::cos(a), 0);
+    const double u = eu.dot(x), s = es.dot(x);
+    const double du = std::max(R - pot.fins.height - u, 0.0), ds = std::max(std::abs(s) - 0.5 * pot.fins.width, 0.0);
+    const double dist = std::hypot(du, ds);
+    if (dist >= r) continue;
+    const Vec3 nearest = x + du * eu - std::copysign(ds, s) * es;
+    out.push_back({{(x - nearest) / dist, r - dist, nearest}, static_cast<std::size_t>(3 + k), dem::ContactKind::ball_fin});
+  }
+  return out;
+}
+
+// Ball centres in the pot frame at the fins (their inner faces, their sides, the edges between,
+// and where they meet the end plates or the shell) and at the end plates, with gaps from -0.3 r
+// (overlapping) to 0.3 r; none inside a fin.
+std::vector<Vec3> centres_at_fins_and_plates(const PotGeometry& pot, double r, int per_fin, int per_plate) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  const double R = pot.radius(), h = pot.fins.height, hw = 0.5 * pot.fins.width, hl = 0.5 * pot.length;
+  const auto gap = [&] { return 0.3 * r * unit(rng); };
+  const auto in_a_fin = [&](const Vec3& c) {
+    for (int k = 0; k < pot.fins.count; ++k) {
+      const double a = pot.fin_angle(k), u = std::cos(a) * c.x() + std::sin(a) * c.y(), s = -std::sin(a) * c.x() + std::cos(a) * c.y();
+      if (u > R - h - 0.7 * r && std::abs(s) < hw + 0.7 * r) return true;
+    }
+    return false;
+  };
+  std::vector<Vec3> out;
+  for (int k = 0; k < pot.fins.count; ++k) {
+    const double a = pot.fin_angle(k), ca = std::cos(a), sa = std::sin(a);
+    for (int j = 0; j < per_fin; ++j) {
+      // Every other one at an end plate as well.
+      const double z = j % 2 ? (hl - 0.7 * r) * unit(rng) : (j % 4 ? 1 : -1) * (hl - r - gap());
+      double u, s;
+      if (j % 3 == 0) {  // the inner face, and beyond its edges
+        u = R - h - r - gap();
+        s = (hw + r) * unit(rng);
+      } else {  // a side, from the inner edge to the shell
+        u = R - h - r + (h + 0.3 * r) * 0.5 * (1 + unit(rng));
+        s = (j % 3 == 1 ? 1 : -1) * (hw + r + gap());
+      }
+      out.emplace_back(ca * u - sa * s, sa * u + ca * s, z);
+    }
+  }
+  for (int j = 0; j < per_plate; ++j) {
+    const double z = (j % 2 ? 1 : -1) * (hl - r - gap());
+    const double rho = (R - 0.7 * r) * std::sqrt(0.5 * (1 + unit(rng))), phi = std::numbers::pi * unit(rng);
+    const Vec3 c(rho * std::cos(phi), rho * std::sin(phi), z);
+    if (!in_a_fin(c)) out.push_back(c);
+  }
+  return out;
+}
+
+TEST(PotWalls, FinAndEndPlateContactsAreThoseOfThePlainGeometry) {
+  // A resting pot tilted at the top of its swing (no wall moves, none of the balls moves): each
+  // contact's force is then the Hertz spring alone, K sqrt(r delta) delta along its normal, so the
+  // forces give the overlap and normal of every fin, end plate and shell contact, against the
+  // plain geometry. Five fins, so that no fin's frame lines up with the world axes.
+  const PotGeometry pot{0.30, 0.16, {5, 0.03, 0.02}, false};
+  const double r = 0.01, f = 0.3, dt = 1e-5;
+  const PotMotion motion(0.0, Rocking{0.5, f}, 0.0);
+  const double t = 0.25 / f;  // theta = A, theta' = 0
+  const PotPose pose = motion.pose<true>(t);
+  ASSERT_LT(pose.angular_velocity.norm(), 1e-15);
+  const dem::ContactParams c = soft_contact();
+  dem::Particles p;
+  for (const Vec3& x : centres_at_fins_and_plates(pot, r, 80, 300)) p.add_sphere(pose.orientation * x, r, 2500.0);
+  const std::size_t n = p.size();
+  PotWalls<true, true> walls(pot, motion, c, n, 1, 0.1 * r);
+  ImpactLedger ledger(1, ImpactSpeed::full);
+  std::size_t escaped = dem::no_particle;
+  walls.begin_force_evaluation(t, dem::BallTravel{true, 0.0});
+  walls.add_forces<dem::HertzMindlin>(0, n, p, dt, 0, ledger, escaped);
+  EXPECT_EQ(escaped, dem::no_particle);
+
+  long fin = 0, plate = 0, shell = 0, several = 0;
+  double scale = 0.0;
+  std::vector<Vec3> want(n, Vec3::Zero());
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto contacts = plain_contacts(pot, pose.orientation, p.position(i), r);
+    for (const auto& pc : contacts) {
+      const double d = pc.contact.overlap;
+      want[i] += c.hertz_coefficient * std::sqrt(r * d) * d * pc.contact.normal;
+      fin += pc.kind == dem::ContactKind::ball_fin;
+      plate += pc.slot == 1 || pc.slot == 2;
+      shell += pc.slot == 0;
+    }
+    several += contacts.size() > 1;
+    scale = std::max(scale, want[i].norm());
+  }
+  ASSERT_GT(fin, 120);
+  ASSERT_GT(plate, 180);
+  ASSERT_GT(shell, 30);
+  ASSERT_GT(several, 50) << "balls on a fin and an end plate, a fin and the shell, a plate and the shell";
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec3 got(p.fx[i], p.fy[i], p.fz[i]), torque(p.tx[i], p.ty[i], p.tz[i]);
+    EXPECT_LT((got - want[i]).norm(), 1e-12 * scale) << "ball " << i << " at " << (pose.orientation.transpose() * p.position(i)).transpose()
+                                                     << " in the pot frame: " << got.transpose() << " against " << want[i].transpose();
+    EXPECT_LT(torque.norm(), 1e-12 * scale * r) << "normal forces act through the centre, ball " << i;
+  }
+  const ImpactTotals got = ledger.take();
+  EXPECT_EQ(got.collisions[1], shell + plate);
+  EXPECT_EQ(got.collisions[2], fin);
+}
+
+TEST(PotWalls, FinAndEndPlateContactsOfMovingBallsInAnyPose) {
+  // A pot turning and caught mid-swing (a general rotation, walls moving), balls at its fins and
+  // end plates with random velocities and spins; two evaluations at the same pose, the second from
+  // the springs the first left. Against one batch a ball of the plain geometry's contacts, each
+  // with the wall's velocity at its point: the contact points, the springs' slots, the impacts
+  // and the drive power must be PotWalls'.
+  const PotGeometry pot{0.30, 0.16, {5, 0.03, 0.02}, false};
+  const PotMotion motion(5.0, Rocking{0.5, 0.3}, 0.0);
+  const double t = 0.77, dt = 1e-5, r = 0.01;
+  const PotPose pose = motion.pose<true>(t);
+  const dem::ContactParams c = soft_contact();
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  dem::Particles p;
+  for (const Vec3& x : centres_at_fins_and_plates(pot, r, 80, 300)) {
+    const std::size_t i = p.add_sphere(pose.orientation * x, r, 2500.0);
+    p.set_velocity(i, Vec3(2 * unit(rng), 2 * unit(rng), 2 * unit(rng)));
+    p.set_angular_velocity(i, Vec3(50 * unit(rng), 50 * unit(rng), 50 * unit(rng)));
+  }
+  const std::size_t n = p.size();
+  using Walls = PotWalls<true, true>;
+  Walls walls(pot, motion, c, n, 1, 0.1 * r);
+  ImpactLedger ledger(1, ImpactSpeed::full);
+
+  dem::Particles ref = p;
+  dem::WallHistory history;
+  history.resize(n, Walls::first_fin_slot + pot.fins.count);
+  ImpactLedger ref_ledger(1, ImpactSpeed::full);
+  double ref_tumbling = 0.0, ref_swing = 0.0;
+  const Vec3 spin = pose.spin_rate * pose.axis, swing = pose.swing_rate * Vec3::UnitX();
+  long contacts = 0;
+  for (int round = 0; round < 2; ++round) {
+    clear_forces(p);
+    clear_forces(ref);
+    std::size_t escaped = dem::no_particle;
+    walls.begin_force_evaluation(t, dem::BallTravel{true, 0.0});
+    walls.add_forces<dem::HertzMindlin>(0, n, p, dt, 0, ledger, escaped);
+    EXPECT_EQ(escaped, dem::no_particle);
+    contacts = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      dem::SurfaceBatch batch;
+      for (const auto& pc : plain_contacts(pot, pose.orientation, ref.position(i), r)) {
+        batch.add(i, pc.contact, ref, pose.angular_velocity.cross(pc.contact.point), history,
+                  i * history.slots_per_ball + pc.slot, pc.kind);
+        ++contacts;
+      }
+      batch.flush<dem::HertzMindlin>(c, dt, ref, history, 0, ref_ledger, [&](const Vec3& f, const Vec3& at, double) {
+        ref_tumbling += f.dot(spin.cross(at));
+        ref_swing += f.dot(swing.cross(at));
+      });
+    }
+  }
+  ASSERT_GT(contacts, 350);
+  expect_same_forces(p, ref, n, r);
+  const ImpactTotals got = ledger.take(), want = ref_ledger.take();
+  for (int k : {1, 2}) {
+    EXPECT_EQ(got.collisions[k], want.collisions[k]) << dem::contact_kind_name(static_cast<dem::ContactKind>(k));
+    EXPECT_NEAR(got.energy_full[k], want.energy_full[k], 1e-12 * want.energy_full[k]);
+  }
+  EXPECT_GT(want.collisions[2], 0);
+  const PowerTally power = walls.take_power();
+  EXPECT_NEAR(power.tumbling, ref_tumbling, 1e-12 * std::abs(ref_tumbling) + 1e-15);
+  EXPECT_NEAR(power.swing, ref_swing, 1e-12 * std::abs(ref_swing) + 1e-15);
 }
 
 // A small fin pot rocking and turning at `spin` x Nc, from the placement on: the charge falls,

@@ -125,11 +125,19 @@ TEST(Stability, SteelBallsNeedMuchSmallerSteps) {
   EXPECT_GT(r.auto_time_step, 1e-8);
   s.law = dem::ContactLaw::hertz_mindlin;
   const StabilityReport h = analyse_stability(s);
-  // Hertz: the peak overlap at the largest impact speed, (5 m* v^2 / (4 K))^(2/5).
+  // Hertz: the peak overlap at the largest impact speed, (5 m* v^2 / (4 K))^(2/5), with K from the
+  // materials: 4/3 E* sqrt(R*), E* = E / (2 (1 - nu^2)) for two steel balls, R* = r / 2.
   const double m_eff = M_PI / 6 * std::pow(0.015, 3) * 7850 / 2;
-  const double K = h.ball_ball.stiffness / 1.5 / std::sqrt(h.ball_ball.peak_overlap_ratio * 0.0075);
-  EXPECT_NEAR(h.ball_ball.peak_overlap_ratio * 0.0075, std::pow(5 * m_eff * std::pow(h.max_impact_speed, 2) / (4 * K), 0.4), 1e-12);
-  EXPECT_NEAR(h.ball_ball.contact_duration, 2.9432 * h.ball_ball.peak_overlap_ratio * 0.0075 / h.max_impact_speed, 1e-12);
+  const double K = 4.0 / 3 * 2.1e11 / (2 * (1 - 0.3 * 0.3)) * std::sqrt(0.0075 / 2);
+  // Shell speed at 0.8 N_c (Omega_c = 2 sqrt(g / (2 D)), Eq. 11) plus free fall across the pot.
+  const double v = 0.8 * 2 * std::sqrt(standard_gravity / (2 * 0.344)) * 0.172 + std::sqrt(2 * standard_gravity * 0.344);
+  ASSERT_NEAR(h.max_impact_speed, v, 1e-12 * v);
+  const double delta = std::pow(5 * m_eff * v * v / (4 * K), 0.4);
+  EXPECT_NEAR(h.ball_ball.peak_overlap_ratio * 0.0075, delta, 1e-9 * delta);
+  EXPECT_NEAR(h.ball_ball.stiffness, 1.5 * K * std::sqrt(delta), 1e-9 * h.ball_ball.stiffness) << "tangent stiffness there";
+  EXPECT_NEAR(h.ball_ball.frequency, std::sqrt(1.5 * K * std::sqrt(delta) / m_eff), 1e-9 * h.ball_ball.frequency);
+  // Undamped Hertz contact time 2.9432 delta_max / v (Johnson, Contact Mechanics, ch. 11).
+  EXPECT_NEAR(h.ball_ball.contact_duration, 2.9432 * delta / v, 1e-9 * h.ball_ball.contact_duration);
 }
 
 // The dense-bed factor is a measurement: check it where it was measured, a settled bed of 500
