@@ -1,5 +1,6 @@
 #include "mpi_backend.h"
 
+#include <chrono>
 #include <cstdlib>
 #include <map>
 #include <thread>
@@ -49,8 +50,15 @@ std::string receive_text(MPI_Status& status) {
 // A worker rank: tasks in, records out, until rank 0 says stop.
 int serve() {
   for (;;) {
+    // Polled, not MPI_Probe: Open MPI's blocking calls spin, and an idle rank (while rank 0
+    // proposes, or beyond the batch) would take a core from the evaluations beside it.
     MPI_Status status;
-    MPI_Probe(0, MPI_ANY_TAG, MPI_COMM_WORLD, &status);
+    int flag = 0;
+    MPI_Iprobe(0, MPI_ANY_TAG, MPI_COMM_WORLD, &flag, &status);
+    if (!flag) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+      continue;
+    }
     const std::string text = receive_text(status);
     if (status.MPI_TAG == stop_tag) return 0;
     const nlohmann::json t = nlohmann::json::parse(text);
