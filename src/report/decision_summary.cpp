@@ -125,6 +125,37 @@ std::vector<std::string> limits_of(const SummaryInput& in) {
     out.push_back(f);
   }
 
+  // A recommended design at the edge of the design space: the model cannot say what lies
+  // beyond, so the optimum may be outside the study's ranges.
+  if (rec && !in.sweep) {
+    std::vector<std::string> at_bound;
+    const auto edge = [&](const char* name, const study::Variable& v, double x, double scale, const char* unit) {
+      if (v.fixed) return;
+      double lo = v.min, hi = v.max;
+      if (!v.values.empty()) {
+        if (v.values.size() < 2) return;
+        lo = *std::min_element(v.values.begin(), v.values.end());
+        hi = *std::max_element(v.values.begin(), v.values.end());
+      }
+      if (!(hi > lo)) return;
+      const double tol = v.values.empty() ? 0.02 * (hi - lo) : 1e-9 * hi;
+      const std::string span = number(lo * scale, 3) + "-" + number(hi * scale, 3) + unit;
+      if (x <= lo + tol) at_bound.push_back(std::string(name) + " " + number(x * scale, 3) + unit + " at the lower end of " + span);
+      else if (x >= hi - tol) at_bound.push_back(std::string(name) + " " + number(x * scale, 3) + unit + " at the upper end of " + span);
+    };
+    const study::Design& x = rec->design;
+    edge(st.space.ball_diameter.values.empty() ? "ball diameter" : "ball size", st.space.ball_diameter, x.ball_diameter, 1e3, " mm");
+    edge("fin height", st.space.fin_height, x.fin_height, 1e3, " mm");
+    edge("fill J", st.space.fill, x.fill, 1, "");
+    edge("N/Nc", st.space.speed_fraction, x.speed_fraction, 1, "");
+    if (!at_bound.empty()) {
+      std::string b = "AT A BOUND: the recommended design's ";
+      for (std::size_t k = 0; k < at_bound.size(); ++k) b += (k ? (k + 1 == at_bound.size() ? " and " : ", ") : "") + at_bound[k];
+      out.push_back(b + " of the study's range. The best design may lie beyond it: widen that range where the mill allows "
+                        "(and the model's other limits hold) and run the study again.");
+    }
+  }
+
   // What the study sets that nobody measured.
   std::vector<std::string> assumed;
   const json* input = find_path(resolved, {"input"});

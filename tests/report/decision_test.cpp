@@ -168,6 +168,32 @@ TEST(DecisionSummary, NamesTheFidelityAndTheAssumedParameters) {
             std::string::npos) << md;
 }
 
+// A recommended design at the edge of the study's ranges is flagged: the best may lie beyond.
+// The fixed ball size and fin height are not ranges and are never flagged.
+TEST(DecisionSummary, SaysSoWhenTheAnswerIsAtABoundOfTheStudy) {
+  const study::Study s = two_variable_study();
+  auto records = grid_records(s);
+  const nlohmann::json resolved = {{"resolved", nlohmann::json::object()}};
+  EXPECT_EQ(summary_markdown(s, records, resolved).find("AT A BOUND"), std::string::npos) << "an inner optimum";
+  // The answer moved to the corner of fill and N/Nc, still the lowest grinding time.
+  records[12].design.fill = 0.45;
+  records[12].design.speed_fraction = 0.95;
+  records[12].predicted->objective = records[12].predicted->grinding_time = 0.8 * 3600;
+  ASSERT_EQ(decide(s, records).recommended.index, 12);
+  std::string md = summary_markdown(s, records, resolved);
+  EXPECT_NE(md.find("AT A BOUND: the recommended design's fill J 0.45 at the upper end of 0.2-0.45 and N/Nc 0.95 at the "
+                    "upper end of 0.5-0.95 of the study's range"),
+            std::string::npos) << md;
+  EXPECT_EQ(md.find("ball diameter"), std::string::npos) << "a fixed variable is not a range";
+  // Within 2 % of the range from the lower end of fill.
+  records[12].design.fill = 0.2 + 0.004;
+  records[12].design.speed_fraction = 0.7;
+  ASSERT_EQ(decide(s, records).recommended.index, 12);
+  md = summary_markdown(s, records, resolved);
+  EXPECT_NE(md.find("AT A BOUND: the recommended design's fill J 0.204 at the lower end of 0.2-0.45 of"), std::string::npos) << md;
+  EXPECT_EQ(md.find("N/Nc 0.7 at"), std::string::npos) << md;
+}
+
 // A proportional calibration's band scales every Kp alike: the ranking cannot change. With the
 // other impact speed the designs keep their order here (full = 5 x normal for all), so the
 // recommended stays first; friction needs runs.
