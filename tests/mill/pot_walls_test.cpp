@@ -46,6 +46,16 @@ void clear_forces(dem::Particles& p) {
   for (auto* f : {&p.fx, &p.fy, &p.fz, &p.tx, &p.ty, &p.tz}) std::fill(f->begin(), f->end(), 0.0);
 }
 
+// One force evaluation of the pot's walls at time t on cleared forces; no ball may escape.
+template <class Walls>
+void add_wall_forces(Walls& walls, dem::Particles& p, double t, double dt, ImpactLedger& ledger) {
+  clear_forces(p);
+  std::size_t escaped = dem::no_particle;
+  walls.begin_force_evaluation(t, dem::BallTravel{true, 0.0});
+  walls.template add_forces<dem::HertzMindlin>(0, p.size(), p, dt, 0, ledger, escaped);
+  EXPECT_EQ(escaped, dem::no_particle);
+}
+
 // Forces and torques on the first n balls of `p` against a reference, to round-off of the largest force.
 template <class Forces>
 void expect_same_forces(const Forces& p, const Forces& ref, std::size_t n, double r) {
@@ -83,12 +93,8 @@ TEST(PotWalls, ShellContactsAreThoseOfTheContactGeometryInAnyPose) {
   int touching = 0;
   const Vec3 spin = pose.spin_rate * pose.axis;
   for (int round = 0; round < 2; ++round) {
-    clear_forces(p);
     clear_forces(ref);
-    std::size_t escaped = dem::no_particle;
-    walls.begin_force_evaluation(t, dem::BallTravel{true, 0.0});
-    walls.add_forces<dem::HertzMindlin>(0, n, p, dt, 0, ledger, escaped);
-    EXPECT_EQ(escaped, dem::no_particle);
+    add_wall_forces(walls, p, t, dt, ledger);
     touching = 0;
     for (std::size_t i = 0; i < n; ++i) {
       dem::SurfaceContact sc;
@@ -270,12 +276,8 @@ TEST(PotWalls, FinAndEndPlateContactsOfMovingBallsInAnyPose) {
   const Vec3 spin = pose.spin_rate * pose.axis, swing = pose.swing_rate * Vec3::UnitX();
   long contacts = 0;
   for (int round = 0; round < 2; ++round) {
-    clear_forces(p);
     clear_forces(ref);
-    std::size_t escaped = dem::no_particle;
-    walls.begin_force_evaluation(t, dem::BallTravel{true, 0.0});
-    walls.add_forces<dem::HertzMindlin>(0, n, p, dt, 0, ledger, escaped);
-    EXPECT_EQ(escaped, dem::no_particle);
+    add_wall_forces(walls, p, t, dt, ledger);
     contacts = 0;
     for (std::size_t i = 0; i < n; ++i) {
       dem::SurfaceBatch batch;
