@@ -40,7 +40,8 @@ cut -d, -f1-20 "$work/full/evaluations.csv" > "$work/a.csv"
 cut -d, -f1-20 "$work/part/evaluations.csv" > "$work/b.csv"
 cmp -s "$work/a.csv" "$work/b.csv" || fail "the resumed sweep differs from the uninterrupted one"
 # Points journaled by another build: the report names each point's build.
-sed -i '2,3s/"build":"[^"]*"/"build":"older-build"/' "$work/part/journal.jsonl"
+# The journal is in completion order (two workers on two cores), so pick the points by index.
+sed -i -E '/"index":(0|1),/s/"build":"[^"]*"/"build":"older-build"/' "$work/part/journal.jsonl"
 grep -q '"build":"older-build"' "$work/part/journal.jsonl" || fail "the journal records no build"
 "$millopt" report "$work/part" > /dev/null || fail "report of a resumed sweep exited $?"
 grep -q 'evaluations by build older-build | 0, 1 ' "$work/part/report.md" || fail "the report does not name the older build's points"
