@@ -96,4 +96,9 @@ mill::MillScene DesignSpace::scene_of(const Design& d) const {
   return s;
 }
 
+void set_slice_in_diameters(mill::MillScene& scene, double slice_diameters) {
+  const double slice = slice_diameters * scene.balls.diameter;
+  scene.run.periodic_slice = slice < scene.pot.length && !scene.rocking ? slice : 0.0;
+}
+
 }  // namespace millopt::study

@@ -55,4 +55,9 @@ struct DesignSpace {
   mill::MillScene scene_of(const Design& d) const;
 };
 
+// A periodic slice given in ball diameters (a convergence table's pick, or a fidelity's
+// slice_diameters) set in metres for the scene's own balls; none where it would reach the pot's
+// length or the pot rocks.
+void set_slice_in_diameters(mill::MillScene& scene, double slice_diameters);
+
 }  // namespace millopt::study

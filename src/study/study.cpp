@@ -78,10 +78,7 @@ mill::MillScene scene_at(const Study& s, const Design& d, const Fidelity& f) {
   const int threads = scene.run.threads;
   scene.run = f.run;
   scene.run.threads = threads;
-  if (f.slice_diameters > 0) {
-    const double slice = f.slice_diameters * d.ball_diameter;
-    scene.run.periodic_slice = slice < scene.pot.length && !scene.rocking ? slice : 0.0;
-  }
+  if (f.slice_diameters > 0) set_slice_in_diameters(scene, f.slice_diameters);
   if (scene.run.periodic_slice >= scene.pot.length) scene.run.periodic_slice = 0.0;
   return scene;
 }

@@ -66,6 +66,9 @@ PointScene scene_of_point(const DesignSpace& space, const Design& fixed, const S
   PointScene p{d, space.scene_of(d)};
   if (friction >= 0) p.scene.balls.friction = p.scene.wall.friction = friction;
   if (motion == 0) p.scene.rocking.reset();
+  // A slice the target error picked is in the convergence table's ball diameters, as an
+  // optimisation's exploration applies it (scene_at): 8 diameters of 15 mm balls are not 8 of 30 mm.
+  if (p.scene.run.periodic_slice_diameters > 0) set_slice_in_diameters(p.scene, p.scene.run.periodic_slice_diameters);
   return p;
 }
 

@@ -6,6 +6,7 @@
 #include <set>
 
 #include "io/study_json.h"
+#include "study/study.h"
 #include "study/sweep.h"
 
 namespace millopt::study {
@@ -62,6 +63,24 @@ TEST(Sweep, BallSizeSweepReproducesTable5Counts) {
     EXPECT_NEAR(p.scene.pot.length, 0.69, 1e-9);
     EXPECT_EQ(p.scene.powder_mass, 10.2);
   }
+}
+
+// A slice picked by target error is in the convergence table's ball diameters: a sweep point
+// gets the slice an optimisation's exploration gives the same design, for every ball size.
+TEST(Sweep, ASliceByTargetErrorScalesWithEachPointsBalls) {
+  const Study sweep = io::load_study_file(std::string(MILLOPT_STUDIES_DIR) + "/benchmarks/60L-slice-throughput.json");
+  const Study optimise = io::load_study_file(std::string(MILLOPT_STUDIES_DIR) + "/paper-60L-tumbling-optimize.json");
+  ASSERT_TRUE(sweep.sweep);
+  std::set<double> slices;
+  for (const auto& point : sweep.sweep->points()) {
+    const auto p = scene_of_point(sweep.space, sweep.fixed, *sweep.sweep, point);
+    const double explored = scene_at(optimise, p.design, optimise.explore).run.periodic_slice;
+    ASSERT_GT(explored, 0) << p.design.ball_diameter;
+    EXPECT_NEAR(p.scene.run.periodic_slice, explored, 1e-12) << p.design.ball_diameter;
+    EXPECT_GE(p.scene.run.periodic_slice, 7 * p.design.ball_diameter);
+    slices.insert(p.scene.run.periodic_slice);
+  }
+  EXPECT_EQ(slices.size(), 2u);  // 20 and 30 mm balls
 }
 
 TEST(Sweep, EveryShippedSweepStudyLoads) {
