@@ -9,6 +9,12 @@
 
 namespace millopt::runner {
 
+double simulated_balls(const mill::MillScene& s) {
+  if (s.run.periodic_slice <= 0) return s.balls.count;
+  const double slice = mill::periodic_slice_of(s).balls.count;
+  return s.run.end_correction ? 2 * slice : slice;
+}
+
 double predicted_work(const mill::MillScene& s) {
   const double dt = s.run.time_step;
   double sampled = s.run.sample_revolutions * s.revolution_period();
@@ -17,12 +23,7 @@ double predicted_work(const mill::MillScene& s) {
     sampled = std::max(2.0, std::ceil(sampled / swing)) * swing;
   }
   const double steps = (s.run.settle_time + s.run.warmup_revolutions * s.revolution_period() + sampled) / dt;
-  double balls = s.balls.count;
-  if (s.run.periodic_slice > 0) {
-    balls = mill::periodic_slice_of(s).balls.count;
-    if (s.run.end_correction) balls *= 2;
-  }
-  return balls * steps;
+  return simulated_balls(s) * steps;
 }
 
 double CostModel::probe_rate(mill::MillScene s) {

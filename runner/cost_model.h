@@ -20,6 +20,8 @@ namespace millopt::runner {
 // Particle-steps one evaluation of this scene takes (its time step resolved): settling at its
 // minimum, warm-up and sampling; an end-corrected slice counts its two runs.
 double predicted_work(const mill::MillScene& scene);
+// The balls one evaluation simulates: the pot's, or its slice's (twice with end correction).
+double simulated_balls(const mill::MillScene& scene);
 
 class CostModel {
  public:

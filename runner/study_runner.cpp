@@ -175,8 +175,8 @@ Estimate estimate_cost(const study::Study& st, CostModel& cost, optimizer::Propo
     if (!st.sweep) {
       const double work = predicted_work(s), sec = cost.predicted_seconds(s);
       explore_cost.push_back(sec);
-      row.update({{"balls_simulated", work / ((s.run.settle_time + (s.run.warmup_revolutions + s.run.sample_revolutions) *
-                                                                         s.revolution_period()) / s.run.time_step)},
+      // The balls directly: work over revolutions would miscount a rocking mill, which samples whole swings.
+      row.update({{"balls_simulated", simulated_balls(s)},
                   {"time_step", s.run.time_step}, {"explore_seconds", sec}, {"explore_work", work}});
       if (st.confirm) {
         const mill::MillScene c = resolved_scene(st, m, *st.confirm);
@@ -230,12 +230,15 @@ Estimate estimate_cost(const study::Study& st, CostModel& cost, optimizer::Propo
   e.document = {{"study", st.name}, {"workers", workers}, {"threads", threads}, {"parallel_evaluations", parallel},
                 {"per_ball_size", sizes}, {"evaluations", evaluations}, {"evaluation_seconds", cpu},
                 {"wall_seconds", e.wall_seconds}, {"parts", parts},
+                {"rates", probe ? "probed on this machine" : "given with --rate"},
                 {"note", "the later evaluations are priced like the mean of the initial design; the surrogate's choices may differ"}};
   if (print) {
     for (const auto& r : sizes) {
       std::printf("estimate: %.1f mm balls: %.3g particle-steps/s", r["ball_diameter"].get<double>() * 1e3,
                   r["particle_steps_per_second"].get<double>());
-      if (r.contains("explore_seconds")) std::printf(", %s an evaluation (%s)", hours(r["explore_seconds"]).c_str(), st.explore.name.c_str());
+      if (r.contains("explore_seconds"))
+        std::printf(", %.3g particle-steps, %s an evaluation (%s)", r["explore_work"].get<double>(),
+                    hours(r["explore_seconds"]).c_str(), st.explore.name.c_str());
       if (r.contains("confirm_seconds")) std::printf(", %s confirming", hours(r["confirm_seconds"]).c_str());
       std::printf("\n");
     }
@@ -338,7 +341,9 @@ int run_study(const RunOptions& o) {
 
   CostModel cost;
   if (o.estimate) {
-    const Estimate e = estimate_cost(st, cost, proposer.get(), parallel, workers, threads, true);
+    if (o.rate > 0)
+      for (double d : ball_sizes(st)) cost.set_probe(d, o.rate);
+    const Estimate e = estimate_cost(st, cost, proposer.get(), parallel, workers, threads, o.rate <= 0);
     io::prepare_output_directory(o.out);
     io::write_file_atomically(o.out + "/estimate.json", e.document.dump(2) + "\n");
     std::printf("wrote %s/estimate.json (no journal: nothing was run)\n", o.out.c_str());

@@ -13,6 +13,9 @@ struct RunOptions {
   std::string study_file, out;
   bool resume = false;
   bool estimate = false;  // print and write the predicted cost, then stop: no journal
+  // > 0, with estimate: every ball size priced at this rate [particle-steps/s] instead of probed
+  // (a probe of the 300 L rocking mill's 10 mm charge takes about an hour on 2 cores).
+  double rate = 0;
   int threads = 0;        // > 0: OpenMP threads per evaluation, over the study's run.threads
   int workers = 0;        // evaluations at once on this machine; 0: the cores over the threads
   // Run although the calibration measured E_W with other settings (every output then says so).

@@ -17,8 +17,13 @@ void add_study_command(CLI::App& app, const char* name, const char* what, const 
   cmd->add_option("study", o->study_file, "Study file (JSON)")->required();
   cmd->add_option("--out", o->out, outputs)->required();
   cmd->add_flag("--resume", o->resume, "Continue the study journaled in --out (on any number of workers, ranks or threads)");
-  cmd->add_flag("--estimate", o->estimate,
-                "Probe each ball size, print the predicted wall time and write --out/estimate.json; runs nothing");
+  CLI::Option* estimate = cmd->add_flag("--estimate", o->estimate,
+                                        "Probe each ball size, print the predicted wall time and write --out/estimate.json; runs nothing");
+  cmd->add_option("--rate", o->rate,
+                  "With --estimate: price every ball size at this many particle-steps per second instead of probing it "
+                  "(the work of each size is exact; measured rates: bench/README.md)")
+      ->check(CLI::PositiveNumber)
+      ->needs(estimate);
   cmd->add_option("--threads", o->threads, "OpenMP threads per evaluation (default: the study's run.threads)")
       ->check(CLI::Range(1, 256));
   cmd->add_option("--workers", o->workers,

@@ -39,6 +39,22 @@ check "optimisation: 2 workers journal the records of 1" 'same "$work/o1" "$work
 check "--estimate exits 0" '[[ $? -eq 0 ]]'
 check "--estimate writes estimate.json and no journal" '[[ -s $work/est/estimate.json && ! -e $work/est/journal.jsonl ]]'
 check "--estimate prices the run" 'grep -q "wall time" "$work/est.log"'
+# Priced at a given rate instead of probed: each size's seconds are its work over that rate.
+"$millopt" optimize "$study" --out "$work/rate" --estimate --rate 2e6 > "$work/rate.log" 2>&1
+check "--estimate --rate exits 0" '[[ $? -eq 0 ]]'
+priced_at() { python3 - "$1" "$2" <<'PY'
+import json, sys
+e = json.load(open(sys.argv[1]))
+rate = float(sys.argv[2])
+rows = e["per_ball_size"]
+sys.exit(0 if e["rates"] == "given with --rate" and rows and all(
+    r["particle_steps_per_second"] == rate and abs(r["explore_seconds"] * rate / r["explore_work"] - 1) < 1e-12
+    for r in rows) else 1)
+PY
+}
+check "--estimate --rate prices each size at the rate given" 'priced_at "$work/rate/estimate.json" 2e6'
+"$millopt" optimize "$study" --out "$work/rate-alone" --rate 2e6 > "$work/rate-alone.log" 2>&1
+check "--rate without --estimate is refused" '[[ $? -ne 0 && ! -e $work/rate-alone ]] && grep -q -- "--estimate" "$work/rate-alone.log"'
 
 if ! command -v mpirun > /dev/null || ! ldd "$millopt" | grep -q libmpi; then
   echo "(MPI: not built or no mpirun, its checks are skipped)"
@@ -82,7 +98,8 @@ for _ in $(seq 100); do
   [[ -n $rank1 && -e $work/r/journal.jsonl ]] && break
   sleep 0.2
 done
-sleep 1
+# Killed while it evaluates (rank 0 names it in in_flight.json), not between two batches.
+for _ in $(seq 200); do grep -q "rank 1" "$work/r/in_flight.json" 2>/dev/null && break; sleep 0.05; done
 kill -9 "$rank1" 2>/dev/null
 wait "$job"
 rc=$?
