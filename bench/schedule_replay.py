@@ -5,10 +5,11 @@ worker is free, as in runner/plan.cpp; the confirmations wait for the whole expl
 makespan and the workers' idle share (idle worker-seconds over K x makespan).
 
   bench/schedule_replay.py JOURNAL [--workers 1,4,16,64] [--lag 2]
-      [--cost-by-size SIZE_MM=SECONDS,...] [--repeat N]
+      [--cost-by-size SIZE_MM=SECONDS,...] [--confirm-cost-by-size SIZE_MM=SECONDS,...] [--repeat N]
 
 --cost-by-size prices each record by its ball size instead of its own wall time (a projection to
-another mill: the same sequence of designs, that mill's cost per size); --repeat stretches the
+another mill: the same sequence of designs, that mill's cost per size), and the confirmations by
+--confirm-cost-by-size (default: the same as the exploration's); --repeat stretches the
 journal to N evaluations by cycling its records (for budgets larger than a recorded run)."""
 import argparse, json, sys
 
@@ -44,6 +45,7 @@ def main():
     ap.add_argument("--workers", default="1,4,16,64")
     ap.add_argument("--lag", type=int, default=None, help="optimizer.batch_size (default: the journal's study.resolved.json)")
     ap.add_argument("--cost-by-size", default="")
+    ap.add_argument("--confirm-cost-by-size", default="")
     ap.add_argument("--repeat", type=int, default=0)
     a = ap.parse_args()
     records = [json.loads(l) for l in open(a.journal).read().splitlines()[1:] if l.strip()]
@@ -55,17 +57,22 @@ def main():
             lag = resolved["resolved"]["optimizer"].get("batch_size", 1)
         except (OSError, KeyError):
             lag = 1
-    by_size = {}
-    for item in filter(None, a.cost_by_size.split(",")):
-        size, seconds = item.split("=")
-        by_size[round(float(size), 3)] = float(seconds)
-    cost = lambda r: by_size[round(r["design"]["ball_diameter"] * 1e3, 3)] if by_size else r["wall_time"]
+    def sizes(text):
+        table = {}
+        for item in filter(None, text.split(",")):
+            size, seconds = item.split("=")
+            table[round(float(size), 3)] = float(seconds)
+        return table
+    by_size = sizes(a.cost_by_size)
+    confirm_by_size = sizes(a.confirm_cost_by_size) or by_size
+    mm = lambda r: round(r["design"]["ball_diameter"] * 1e3, 3)
+    cost = lambda r: by_size[mm(r)] if by_size else r["wall_time"]
     explore = [r for r in records if r.get("proposal", {}).get("source") != "confirm"]
     confirm = [r for r in records if r.get("proposal", {}).get("source") == "confirm"]
     costs = [cost(r) for r in explore]
     if a.repeat > len(costs):
         costs = [costs[i % len(costs)] for i in range(a.repeat)]
-    confirm_costs = [r["wall_time"] for r in confirm] if not by_size else [cost(r) for r in confirm]
+    confirm_costs = [confirm_by_size[mm(r)] if confirm_by_size else r["wall_time"] for r in confirm]
     total = sum(costs) + sum(confirm_costs)
     print(f"{len(costs)} exploration and {len(confirm_costs)} confirmation evaluations, {total / 3600:.2f} h of evaluation "
           f"time, lag {lag}")
