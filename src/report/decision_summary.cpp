@@ -13,10 +13,15 @@ using nlohmann::json;
 
 namespace {
 
-// The objective's 95 % interval in the report's units (grinding time in hours).
+// From the objective's units to the report's (grinding time in hours).
+double objective_scale(const study::Study& st) {
+  return st.objective == study::ObjectiveKind::grinding_time || st.objective == study::ObjectiveKind::pareto ? 1.0 / 3600 : 1.0;
+}
+
+// The objective's 95 % interval in the report's units.
 std::string objective_interval(const study::Study& st, const Standing& s, const study::Record& r) {
-  const double scale = st.objective == study::ObjectiveKind::grinding_time || st.objective == study::ObjectiveKind::pareto ? 1.0 / 3600 : 1.0;
-  return interval_text(s.lower95 * scale, s.upper95 * scale, error_digits(r.measured ? r.measured->batches : 0));
+  return interval_text(s.lower95 * objective_scale(st), s.upper95 * objective_scale(st),
+                       error_digits(r.measured ? r.measured->batches : 0));
 }
 
 // "grinding time" and "h" of "grinding time [h]".
@@ -27,6 +32,13 @@ std::string objective_words(const study::Study& st) {
 std::string objective_unit_shown(const study::Study& st) {
   const std::string label = objective_label(st);
   return label.substr(label.find('[') + 1, label.find(']') - label.find('[') - 1);
+}
+
+// Where the interval is the surrogate's, it lies about the model's mean, not about the record's
+// own noisy value: say so, or the interval reads as off-centre.
+std::string model_mean_note(const study::Study& st, const Standing& s, const study::Record& r) {
+  if (!r.predicted || r.predicted->objective == 0 || std::abs(s.objective / std::abs(r.predicted->objective) - 1) < 1e-3) return "";
+  return ", about the model's mean " + number(s.objective * objective_scale(st), 3) + " " + objective_unit_shown(st);
 }
 
 std::string percent(double fraction, int significant = 2) { return number(100 * fraction, significant) + " %"; }
@@ -213,7 +225,7 @@ void add_decision_summary(ReportDocument& doc, const SummaryInput& in) {
     const std::string what = in.sweep ? "Best point by " + objective_label(st).substr(0, objective_label(st).find(" [")) : "Recommended";
     doc.paragraph(what + ": " + record_name(r.index) + ", " + design_label(r) + ". Grinding time " + shown(r, grinding_hours(r)) +
                   " h to the target D50 (95 % interval of its " + objective_words(st) + ": " + objective_interval(st, d.recommended, r) + " " +
-                  objective_unit_shown(st) + "), specific energy " + shown(r, specific_energy_of(r)) + " kWh/t, throughput " + shown(r, throughput_of(r)) +
+                  objective_unit_shown(st) + model_mean_note(st, d.recommended, r) + "), specific energy " + shown(r, specific_energy_of(r)) + " kWh/t, throughput " + shown(r, throughput_of(r)) +
                   " kg/h, drive power " + shown(r, power_of(r)) + " W, ball mass " +
                   number(r.ball_mass, 3) + " kg. Chosen by: " + d.basis + ".");
     // The recommended design and those that cannot be told apart from it.

@@ -113,6 +113,8 @@ TEST(DecisionSummary, PicksTheBestPosteriorMeanAmongTheFeasibleDesigns) {
   const std::string md = summary_markdown(s, records, {{"resolved", nlohmann::json::object()}});
   EXPECT_NE(md.find("Recommended: #12, 10 mm balls"), std::string::npos) << md;
   EXPECT_NE(md.find("| #12 (recommended) |"), std::string::npos) << md;
+  // The interval is the model's, about its mean, not about #12's own noisy value: said.
+  EXPECT_NE(md.find(", about the model's mean "), std::string::npos) << md;
 }
 
 // Where the study confirms, the answer is the best confirmed design, on its own measurement.
@@ -133,6 +135,10 @@ TEST(DecisionSummary, AConfirmedDesignIsTheAnswer) {
   EXPECT_EQ(d.exploration.best()->index, 12);
   ASSERT_EQ(d.indistinguishable().size(), 1u) << "1.4 % apart, 2 sd of the difference 2.8 %";
   EXPECT_EQ(d.indistinguishable()[0].index, 17);
+  // A confirmed answer's interval is about its own measurement: no model's mean to name.
+  const std::string md = summary_markdown(s, records, {{"resolved", nlohmann::json::object()}});
+  EXPECT_NE(md.find("Recommended: #16"), std::string::npos) << md;
+  EXPECT_EQ(md.find("about the model's mean"), std::string::npos) << md;
 }
 
 TEST(DecisionSummary, SaysSoWhenTheOptimumIsExtrapolated) {
