@@ -6,8 +6,11 @@
 # journal in $OUT: only the evaluations in flight are lost, and the resume says which.
 #
 # Sizing (docs/optimisation.md, "Where evaluations run"): threads per evaluation x evaluations per node = cores per node. One
-# evaluation gains 1.4-1.7x from 1 to 2 threads on the 60 L mill and less beyond; evaluations in
-# parallel scale almost perfectly. So prefer more ranks with 2 threads each, up to the study's
+# evaluation of a whole 60 L pot (7 870 balls) gains 1.4-1.7x from 1 to 2 threads, a large charge
+# (40k-150k balls) 2.1-2.2x, while periodic slices and lab pots (a few hundred balls) gain nothing:
+# there 2 workers x 1 thread gave 2.2-2.3x the evaluations an hour of 1 x 2 (bench/README.md).
+# Evaluations in parallel scale almost perfectly. So prefer more ranks, with 1 thread each for
+# sliced explorations and small pots and 2 or more for whole large pots, up to the study's
 # optimizer.batch_size evaluations at once (more ranks than that sit idle). Rank 0 needs little
 # CPU: --overcommit lets it share a core.
 #SBATCH --job-name=millopt
