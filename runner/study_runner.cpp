@@ -136,14 +136,15 @@ std::vector<double> ball_sizes(const study::Study& st) {
   return st.space.ball_diameter_choices();
 }
 
-// The cost of the study before it runs: each ball size probed, every evaluation priced.
+// The cost of the study before it runs: each ball size probed (or priced at given_rate, when
+// that is > 0), every evaluation priced.
 struct Estimate {
   json document;
   double wall_seconds = 0;
 };
 
 Estimate estimate_cost(const study::Study& st, CostModel& cost, optimizer::Proposer* proposer, int parallel,
-                       int workers, int threads, bool probe) {
+                       int workers, int threads, double given_rate) {
   const bool print = true;
   json sizes = json::array();
   std::vector<double> explore_cost, confirm_cost;
@@ -163,14 +164,14 @@ Estimate estimate_cost(const study::Study& st, CostModel& cost, optimizer::Propo
     }
     mill::MillScene s = probe_scene;
     mill::resolve_auto_time_step(s);
-    double rate = cost.rate(d);
-    if (probe) try {
+    double rate = given_rate;
+    if (given_rate <= 0) try {
         rate = CostModel::probe_rate(probe_scene);
-        cost.set_probe(d, rate);
       } catch (const std::exception& e) {
         std::printf("estimate: the probe of the %.1f mm design failed (%s)\n", d * 1e3, e.what());
         continue;
       }
+    cost.set_probe(d, rate);
     json row = {{"ball_diameter", d}, {"particle_steps_per_second", rate}};
     if (!st.sweep) {
       const double work = predicted_work(s), sec = cost.predicted_seconds(s);
@@ -230,7 +231,7 @@ Estimate estimate_cost(const study::Study& st, CostModel& cost, optimizer::Propo
   e.document = {{"study", st.name}, {"workers", workers}, {"threads", threads}, {"parallel_evaluations", parallel},
                 {"per_ball_size", sizes}, {"evaluations", evaluations}, {"evaluation_seconds", cpu},
                 {"wall_seconds", e.wall_seconds}, {"parts", parts},
-                {"rates", probe ? "probed on this machine" : "given with --rate"},
+                {"rates", given_rate > 0 ? "given with --rate" : "probed on this machine"},
                 {"note", "the later evaluations are priced like the mean of the initial design; the surrogate's choices may differ"}};
   if (print) {
     for (const auto& r : sizes) {
@@ -341,9 +342,7 @@ int run_study(const RunOptions& o) {
 
   CostModel cost;
   if (o.estimate) {
-    if (o.rate > 0)
-      for (double d : ball_sizes(st)) cost.set_probe(d, o.rate);
-    const Estimate e = estimate_cost(st, cost, proposer.get(), parallel, workers, threads, o.rate <= 0);
+    const Estimate e = estimate_cost(st, cost, proposer.get(), parallel, workers, threads, o.rate);
     io::prepare_output_directory(o.out);
     io::write_file_atomically(o.out + "/estimate.json", e.document.dump(2) + "\n");
     std::printf("wrote %s/estimate.json (no journal: nothing was run)\n", o.out.c_str());
