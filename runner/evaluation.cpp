@@ -208,6 +208,8 @@ void predict(const study::Study& study, study::Record& r) {
     p.kp_stderr = o.kp_stderr;
     p.grinding_time = o.grinding_time;
     p.grinding_time_stderr = o.grinding_time_stderr;
+    p.grinding_time_mean95 = o.grinding_time_mean95;
+    p.grinding_time_new_mill95 = o.grinding_time_new_mill95;
     p.specific_energy = o.specific_energy;
     p.throughput = o.throughput;
     p.objective = study::objective_value(study, o);

@@ -31,11 +31,19 @@ std::string num(double v) {
   return s.str();
 }
 
+// An interval [low, high]; an unbounded end (the interval's Kp reaching 0) or an unknown one is null.
+json interval_json(const std::array<double, 2>& v) {
+  const auto end = [](double x) { return std::isfinite(x) ? json(x) : json(nullptr); };
+  return json::array({end(v[0]), end(v[1])});
+}
+
 json ranked_json(const report::Standing& d, const study::Record& r) {
   return {{"index", d.index}, {"design", r.design}, {"fidelity", r.fidelity}, {"objective", d.objective},
           {"interval95", {d.lower95, d.upper95}}, {"log_sd", d.log_sd}, {"log_difference", d.log_difference},
           {"log_difference_sd", d.log_difference_sd}, {"distinguishable", d.distinguishable},
           {"grinding_time", r.predicted->grinding_time}, {"grinding_time_stderr", r.predicted->grinding_time_stderr},
+          {"grinding_time_mean95", interval_json(r.predicted->grinding_time_mean95)},
+          {"grinding_time_new_mill95", interval_json(r.predicted->grinding_time_new_mill95)},
           {"specific_energy", r.predicted->specific_energy}, {"throughput", r.predicted->throughput},
           {"power", r.measured->power.mean}, {"ball_mass", r.ball_mass}, {"extrapolated", r.predicted->extrapolated}};
 }
@@ -50,7 +58,8 @@ std::string evaluations_csv(const std::vector<study::Record>& unsorted, const st
   c << ",ball_diameter_m,fin_height_m,fill,speed_fraction,friction,rocking,balls,time_step_s,"
        "specific_impact_energy_J_per_kg_s,specific_impact_energy_stderr,power_W,power_stderr,kp_per_root_s,kp_stderr,"
        "grinding_time_s,grinding_time_stderr,specific_energy_kWh_per_t,throughput_kg_per_h,collision_rate_per_s,"
-       "feasible,wall_time_s,fidelity,periodic_slice_m,threads\n";
+       "feasible,wall_time_s,fidelity,periodic_slice_m,threads,grinding_time_mean95_low_s,grinding_time_mean95_high_s,"
+       "grinding_time_new_mill95_low_s,grinding_time_new_mill95_high_s\n";
   for (const auto& r : by_index(unsorted)) {
     c << r.index << ',' << study::status_name(r.status);
     for (const auto& k : leading) {
@@ -70,7 +79,12 @@ std::string evaluations_csv(const std::vector<study::Record>& unsorted, const st
       << (p ? num(p->grinding_time_stderr) : "") << ',' << (p ? num(p->specific_energy) : "") << ','
       << (p ? num(p->throughput) : "") << ',' << (m ? num(m->collision_rate_total) : "") << ','
       << (r.feasible ? "true" : "false") << ',' << num(r.wall_time) << ',' << r.fidelity << ',' << num(r.periodic_slice) << ','
-      << r.threads << '\n';
+      << r.threads;
+    // An unbounded end reads as "inf" (num() leaves unknowns empty).
+    const auto end = [](double x) { return std::isinf(x) ? std::string("inf") : num(x); };
+    for (const auto* v : {p ? &p->grinding_time_mean95 : nullptr, p ? &p->grinding_time_new_mill95 : nullptr})
+      c << ',' << (v ? end((*v)[0]) : "") << ',' << (v ? end((*v)[1]) : "");
+    c << '\n';
   }
   return c.str();
 }

@@ -33,7 +33,7 @@ add_test(NAME cli.bad_scene_inputs
 set_tests_properties(cli.bad_scene_inputs PROPERTIES LABELS "cli")
 millopt_add_test(io_test LABELS io
   SOURCES io/shipped_scenes_test.cpp io/study_json_test.cpp io/journal_test.cpp io/sweep_study_test.cpp
-          io/scene_round_trip_test.cpp
+          io/scene_round_trip_test.cpp io/record_json_test.cpp
   LIBS millopt_io)
 target_compile_definitions(io_test PRIVATE MILLOPT_STUDIES_DIR="${CMAKE_SOURCE_DIR}/studies")
 millopt_add_test(grinding_test LABELS physics

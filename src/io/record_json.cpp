@@ -16,6 +16,15 @@ double number_at(const json& j, const char* key, double fallback = NAN) {
   const auto it = j.find(key);
   return it == j.end() || it->is_null() ? fallback : it->get<double>();
 }
+// A time interval [low, high]: JSON has no infinity, so an unbounded end (the interval's Kp
+// reaching 0) is null, read back as +inf. Absent (older journals): NaN.
+json interval(const std::array<double, 2>& v) { return json::array({number(v[0]), number(v[1])}); }
+std::array<double, 2> interval_at(const json& j, const char* key) {
+  const auto it = j.find(key);
+  if (it == j.end() || !it->is_array() || it->size() != 2) return {NAN, NAN};
+  const auto end = [](const json& e) { return e.is_null() ? INFINITY : e.get<double>(); };
+  return {end((*it)[0]), end((*it)[1])};
+}
 template <class T>
 T value_at(const json& j, const char* key, T fallback) {
   const auto it = j.find(key);
@@ -93,6 +102,10 @@ void to_json(json& j, const Record& r) {
               {"grinding_time_stderr", p->grinding_time_stderr}, {"specific_energy", p->specific_energy},
               {"throughput", p->throughput}, {"objective", p->objective},
               {"objective_log_noise", p->objective_log_noise}, {"extrapolated", p->extrapolated}});
+    if (std::isfinite(p->grinding_time_mean95[0])) {  // not for records read from older journals
+      j["grinding_time_mean95"] = interval(p->grinding_time_mean95);
+      j["grinding_time_new_mill95"] = interval(p->grinding_time_new_mill95);
+    }
   }
   j["wall_time"] = r.wall_time;
   j["build"] = r.build;
@@ -168,6 +181,8 @@ void from_json(const json& j, Record& r) {
     p.kp_stderr = number_at(j, "kp_stderr", 0.0);
     p.grinding_time = number_at(j, "grinding_time");
     p.grinding_time_stderr = number_at(j, "grinding_time_stderr", 0.0);
+    p.grinding_time_mean95 = interval_at(j, "grinding_time_mean95");
+    p.grinding_time_new_mill95 = interval_at(j, "grinding_time_new_mill95");
     p.specific_energy = number_at(j, "specific_energy");
     p.throughput = number_at(j, "throughput");
     p.objective = number_at(j, "objective");

@@ -317,23 +317,31 @@ io::PlotSpec kp_plot(const grinding::KpRelation& rel, const std::vector<KpPoint>
     }
   lo = std::max(0.0, lo - 0.05 * (hi - lo));
   hi += 0.05 * (hi - lo);
-  io::Series band = io::line_series(std::string("95 % confidence band of the fit (") + grinding::kp_form_name(rel.form) + ")");
+  // The bands are KpRelation::predict's at an E_W without error: symmetric in ln Kp for the power law.
+  io::Series band = io::line_series(std::string("95 % confidence band of the mean relation (") + grinding::kp_form_name(rel.form) + ")");
   band.line = false;
   band.line_colour = "#0072b2";
+  io::Series new_mill = io::line_series("95 % prediction band of a new mill (the scatter of mills included)");
+  new_mill.line = false;
+  new_mill.line_colour = "#56b4e9";
   io::Series fit = io::line_series(std::string("calibration: ") + grinding::kp_form_name(rel.form) + " fit");
   fit.line_colour = "#0072b2";
   for (int k = 0; k <= 100; ++k) {
     const double e = lo + (hi - lo) * k / 100;
-    const double kp = rel.kp(e), se = rel.quantile95() * rel.kp_fit_stderr(e);
+    if (!(e > 0)) continue;  // the power law has no Kp at 0
+    const grinding::KpPrediction p = rel.predict(e, 0.0);
     fit.x.push_back(e);
-    fit.y.push_back(kp);
-    band.x.push_back(e);
-    band.y.push_back(kp - se);
-    band.y_high.push_back(kp + se);
+    fit.y.push_back(p.kp);
+    for (auto [series, ends] : {std::pair{&band, p.mean_interval}, std::pair{&new_mill, p.new_mill_interval}}) {
+      series->x.push_back(e);
+      series->y.push_back(ends[0]);
+      series->y_high.push_back(ends[1]);
+    }
   }
   spec.x_shade = {rel.fitted_min, rel.fitted_max};
   spec.x_shade_title = "calibrated E_W range";
   spec.series = {band, fit};
+  if (rel.scatter > 0) spec.series.insert(spec.series.begin(), new_mill);  // drawn first, under the mean's
   std::vector<std::string> groups;  // in first-seen order: experiments first
   for (const auto* list : {&experiments, &designs})
     for (const auto& p : *list)

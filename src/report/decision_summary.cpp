@@ -112,6 +112,27 @@ std::vector<std::string> limits_of(const SummaryInput& in) {
   else if (rec)
     out.push_back("The recommended design's E_W, " + shown(*rec, ew_of(*rec)) +
                   " J/(kg s), is inside the calibrated range " + range + ".");
+  if (rec) {
+    const auto hours = [](const std::array<double, 2>& v) {
+      if (std::isinf(v[1])) return "from " + number(v[0] / 3600, 3) + " h with no upper bound (the interval's Kp reaches 0)";
+      return interval_text(v[0] / 3600, v[1] / 3600, 1) + " h";
+    };
+    const auto& p = *rec->predicted;
+    if (!std::isnan(p.grinding_time_mean95[0])) {
+      std::string c = "The calibration's error at the recommended design (95 %): the mean relation gives a grinding time of " +
+                      hours(p.grinding_time_mean95) + " (its coefficients and the design's E_W error), a new mill " +
+                      hours(p.grinding_time_new_mill95);
+      if (!rel.scatter_known)
+        c += ". The calibration records no scatter of mills about its relation (written before it did), so a new mill's "
+             "interval is the mean relation's and too narrow: fit it again with millopt calibrate";
+      else if (rel.scatter > 0)
+        c += " (the lab's mills scatter about the relation beyond their stated errors; a mill built to this design is "
+             "expected within this one)";
+      else
+        c += " (the experiments scatter no more than their stated errors: no scatter of mills is added)";
+      out.push_back(c + ". The intervals above leave the calibration's error out: they rank designs that share one calibration.");
+    }
+  }
   if (extrapolated > 0 || unpredicted > 0)
     out.push_back(std::to_string(extrapolated) + " of " + std::to_string(predicted) + " evaluations with a prediction lie outside the calibrated range" +
                   (d.indistinguishable().empty() ? std::string()

@@ -44,8 +44,9 @@ double num(const json& r, const char* key) { return r.contains(key) && r[key].is
 std::string design_label(const json& r) { return report::design_label(r.get<study::Record>()); }
 
 // The typed records. Journals before records carried their batch count: one batch per revolution
-// (tumbling) or per swing (rocking, at the study's swings per minute), from the time sampled.
-std::vector<study::Record> typed(const Records& records, const json& resolved) {
+// (tumbling) or per swing (rocking, at the study's swings per minute), from the time sampled; and
+// before they carried the grinding time's intervals, which the study's calibration gives again.
+std::vector<study::Record> typed(const Records& records, const json& resolved, const study::Study& st) {
   const json input = resolved.value("input", json::object());
   const double swings_per_minute =
       input.contains("mill") && input["mill"].contains("rocking") ? input["mill"]["rocking"].value("swings_per_minute", 0.0) : 0.0;
@@ -55,6 +56,16 @@ std::vector<study::Record> typed(const Records& records, const json& resolved) {
     if (t.measured && t.measured->batches == 0 && t.measured->sampled_time > 0) {
       const double per_minute = t.rocking ? swings_per_minute : t.design.speed_fraction * t.critical_speed_rpm;
       t.measured->batches = static_cast<int>(std::lround(t.measured->sampled_time * per_minute / 60));
+    }
+    if (t.predicted && t.measured && std::isnan(t.predicted->grinding_time_mean95[0])) {
+      const auto& m = *t.measured;
+      try {  // a resolved study too old to carry its relation leaves them unknown
+        const study::Objectives o =
+            study::objectives_of(st, m.specific_impact_energy.mean, m.specific_impact_energy.stderr_, m.power.mean, m.powder_mass);
+        t.predicted->grinding_time_mean95 = o.grinding_time_mean95;
+        t.predicted->grinding_time_new_mill95 = o.grinding_time_new_mill95;
+      } catch (const std::exception&) {
+      }
     }
     out.push_back(std::move(t));
   }
@@ -238,7 +249,9 @@ void add_tradeoff_figures(ReportDocument& doc, Figures& fig, const study::Study&
   doc.heading("Kp(E_W): where the designs fall on the calibration");
   doc.paragraph(std::string("The ") + grinding::kp_form_name(rel.form) + " relation the run used, Kp = " +
                 value_pm(rel.a, rel.a_stderr) + (rel.form == grinding::KpForm::proportional ? " x E_W" : " (a), b = " + value_pm(rel.b, rel.b_stderr)) +
-                ", with its 95 % confidence band, fitted over E_W " + number(rel.fitted_min, 3) + "-" + number(rel.fitted_max, 3) +
+                ", with its 95 % confidence band" +
+                (rel.scatter > 0 ? " (the mean relation) and a new mill's 95 % prediction band (the scatter of mills about it)" : "") +
+                ", fitted over E_W " + number(rel.fitted_min, 3) + "-" + number(rel.fitted_max, 3) +
                 " J/(kg s) (shaded); " + source + ".");
   doc.figure(fig.draw("kp_vs_ew", kp_plot(rel, designs, experiments, st.calibration_illustrative)),
              "Grinding rate against specific impact energy: the calibration with its 95 % band, the calibrated range shaded, "
@@ -296,8 +309,8 @@ std::string axis_title(const json& axis, double& scale) {
 ReportResult sweep_report(const std::string& dir, const json& resolved, ReportDocument& doc, Figures& fig) {
   const io::JournalContents journal = io::read_journal(dir + "/journal.jsonl");
   const Records& records = journal.records;
-  const std::vector<study::Record> typed_records = typed(records, resolved);
   const study::Study st = study_of_resolved(resolved);
+  const std::vector<study::Record> typed_records = typed(records, resolved, st);
   const json& axes = resolved["resolved"]["sweep"];
   const std::size_t total = resolved["resolved"]["points"].get<std::size_t>();
   ReportResult result{RunKind::sweep, records.size() < total, fig.enabled(), {}};
@@ -395,7 +408,8 @@ ReportResult optimisation_report(const std::string& dir, const json& resolved, R
   // Journaled as they finished (several workers): the report goes by index.
   std::sort(journal.records.begin(), journal.records.end(), [](const json& a, const json& b) { return a["index"] < b["index"]; });
   const Records& records = journal.records;
-  const std::vector<study::Record> typed_records = typed(records, resolved);
+  const study::Study st = study_of_resolved(resolved);
+  const std::vector<study::Record> typed_records = typed(records, resolved, st);
   const bool have_best = fs::exists(dir + "/best.json");
   const json best = have_best ? read_json(dir + "/best.json") : json();
   ReportResult result{RunKind::optimisation, !have_best || !best.value("complete", false), fig.enabled(), {}};
@@ -403,7 +417,6 @@ ReportResult optimisation_report(const std::string& dir, const json& resolved, R
                                         " evaluations journaled); resume with millopt optimize STUDY --out DIR --resume.",
                calibration_of(resolved), journal.torn, fig, calibration_mismatch_of(resolved));
   const bool modelled = resolved["resolved"].contains("variables");
-  const study::Study st = study_of_resolved(resolved);
   const Decision decision = modelled ? decide(st, typed_records) : Decision{};
   const SummaryInput summary{&st, &resolved, &typed_records, &decision, false, result.partial, dir};
   add_decision_summary(doc, summary);

@@ -59,6 +59,9 @@ struct Measurement {
 struct Prediction {
   double kp = 0, kp_stderr = 0;                        // [s^-0.5]
   double grinding_time = 0, grinding_time_stderr = 0;  // [s]
+  // 95 % intervals of the grinding time [s] (study::Objectives): the mean relation's, and a new
+  // mill's (the scatter of mills about the relation too). NaN in journals written before them.
+  std::array<double, 2> grinding_time_mean95{NAN, NAN}, grinding_time_new_mill95{NAN, NAN};
   double specific_energy = 0;                          // [kWh/t]
   double throughput = 0;                               // [kg/h]
   double objective = 0;                                // the study's objective, minimised

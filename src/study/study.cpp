@@ -3,6 +3,7 @@
 #include <nlopt.h>
 
 #include <cmath>
+#include <limits>
 
 #include "grinding/kinetics.h"
 
@@ -34,14 +35,22 @@ const char* objective_unit(ObjectiveKind k) {
 
 Objectives objectives_of(const Study& s, double ew, double ew_se, double power, double powder_mass) {
   Objectives o;
-  o.kp = s.relation.kp(ew);
-  o.kp_stderr = std::hypot(s.relation.slope(ew) * ew_se, s.relation.kp_fit_stderr(ew));
+  const grinding::KpPrediction kp = s.relation.predict(ew, ew_se);
+  o.kp = kp.kp;
+  o.kp_stderr = kp.mean_stderr;
   if (!(o.kp > 0))
     throw grinding::UnreachableTarget("the calibration gives Kp = " + std::to_string(o.kp) + " at E_W = " +
                                       std::to_string(ew) + " J/(kg s): no grinding");
-  const grinding::GrindingCurveModel m{s.grinding.initial_d50, s.grinding.limit_ratio * s.grinding.initial_d50, o.kp};
-  o.grinding_time = m.time_to(s.grinding.target_d50);                  // paper Eq. 12
+  const auto time_at = [&](double rate) {  // paper Eq. 12
+    if (!(rate > 0)) return std::numeric_limits<double>::infinity();
+    const grinding::GrindingCurveModel m{s.grinding.initial_d50, s.grinding.limit_ratio * s.grinding.initial_d50, rate};
+    return m.time_to(s.grinding.target_d50);
+  };
+  o.grinding_time = time_at(o.kp);
   o.grinding_time_stderr = 2.0 * o.grinding_time * o.kp_stderr / o.kp;  // t ~ Kp^-2
+  // The time falls as Kp rises: the interval's ends swap.
+  o.grinding_time_mean95 = {time_at(kp.mean_interval[1]), time_at(kp.mean_interval[0])};
+  o.grinding_time_new_mill95 = {time_at(kp.new_mill_interval[1]), time_at(kp.new_mill_interval[0])};
   o.specific_energy = power * o.grinding_time / powder_mass / 3.6e3;  // J/kg -> kWh/t
   o.throughput = powder_mass / o.grinding_time * 3600.0;               // kg/h
   return o;

@@ -3,6 +3,7 @@
 // constraints, the fidelities and the optimiser's settings. Plain structs with units and
 // defaults; read and checked by src/io/study_json.cpp, proposed from by optimizer/, run by
 // runner/.
+#include <array>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -98,6 +99,11 @@ struct Study {
 struct Objectives {
   double kp = 0, kp_stderr = 0;              // [s^-0.5]
   double grinding_time = 0, grinding_time_stderr = 0;  // to the target D50 [s]
+  // 95 % intervals of the grinding time [s], KpPrediction's two through Eq. 12: the mean relation
+  // at this design (the calibration's coefficients and the design's E_W error) and a new mill
+  // (also the scatter of single mills about the relation). Upper end +inf where the interval's
+  // Kp reaches 0.
+  std::array<double, 2> grinding_time_mean95{0, 0}, grinding_time_new_mill95{0, 0};
   double specific_energy = 0;                // power x time / powder mass [kWh/t]
   double throughput = 0;                     // powder mass / grinding time [kg/h]
 };

@@ -38,7 +38,7 @@ rc=$?
 check "optimize exits 0 (got $rc: $(tail -3 "$work/run.log"))" '[[ $rc -eq 0 ]]'
 
 cat > "$work/answer.py" <<'PY'
-import csv, json, sys
+import csv, json, math, sys
 out, max_power = sys.argv[1], float(sys.argv[2])
 lines = open(out + "/journal.jsonl").read().splitlines()
 records = [json.loads(l) for l in lines[1:]]
@@ -82,6 +82,23 @@ expect(journal_best in ranked, f"the journal's best feasible record {journal_bes
 for size, r in best["best_per_ball_diameter"].items():
     first = next(e["index"] for e in ranking if at[e["index"]]["design"]["ball_diameter"] == r["design"]["ball_diameter"])
     expect(r["index"] == first, f"best of size {size}: record {r['index']}, the ranking's first of that size {first}")
+# The grinding time's 95 % intervals by Eq. 12 from the calibration (Kp = a E_W, a = 1e-3 +- 1e-4,
+# no scatter of mills or degrees of freedom recorded: the normal quantile; the new mill's interval
+# is then the mean relation's) and the record's E_W with its standard error.
+d0, dt = 40e-6, 10e-6
+dl = 0.135 * d0
+def time_at(kp): return (math.log((d0 - dl) / (dt - dl)) / kp) ** 2
+for r in ok:
+    e, se = r["specific_impact_energy"], r["specific_impact_energy_stderr"]
+    h = 1.959963984540054 * math.hypot(e * 1e-4, 1e-3 * se)
+    want = [time_at(1e-3 * e + h), time_at(1e-3 * e - h)]
+    for k in ("grinding_time_mean95", "grinding_time_new_mill95"):
+        got = r.get(k)
+        expect(got is not None and all(abs(g - w) <= 1e-9 * w for g, w in zip(got, want)),
+               f"record {r['index']}: {k} {got} against Eq. 12 at Kp's ends {want}")
+if rec:
+    expect(rec.get("grinding_time_new_mill95") == at[rec["index"]].get("grinding_time_new_mill95"),
+           f"best.json's new-mill interval {rec.get('grinding_time_new_mill95')} is the journal's")
 rows = list(csv.DictReader(open(out + "/evaluations.csv")))
 expect(len(rows) == len(records), f"evaluations.csv has {len(rows)} rows for {len(records)} records")
 for row in rows:
@@ -89,6 +106,9 @@ for row in rows:
     expect(row["feasible"] == ("true" if feasible(r) else "false") and row["status"] == r["status"]
            and (row["power_W"] == "" or abs(float(row["power_W"]) - r["power"]) <= 1e-9 * abs(r["power"])),
            f"evaluations.csv row {row['index']} against the journal")
+    if r["status"] == "ok":
+        expect(abs(float(row["grinding_time_new_mill95_high_s"]) - r["grinding_time_new_mill95"][1]) <= 1e-9 * r["grinding_time"],
+               f"evaluations.csv row {row['index']}: the new mill's upper end against the journal")
 print(f"{len(records)} records, {len(ok)} feasible, answer {rec and rec['index']}, journal's best {journal_best}")
 for f in failed: print("  " + f)
 sys.exit(1 if failed else 0)

@@ -155,6 +155,28 @@ TEST(DecisionSummary, SaysSoWhenTheOptimumIsExtrapolated) {
   EXPECT_NE(md.find("1 of 15 evaluations with a prediction lie outside the calibrated range"), std::string::npos) << md;
 }
 
+// The recommended design's grinding time with the calibration's error: the mean relation's
+// interval and a new mill's, apart, with what the scatter of mills means for them.
+TEST(DecisionSummary, GivesTheCalibrationsTwoIntervalsApart) {
+  study::Study s = two_variable_study();
+  auto records = grid_records(s);
+  const nlohmann::json resolved = {{"resolved", nlohmann::json::object()}};
+  EXPECT_EQ(summary_markdown(s, records, resolved).find("The calibration's error"), std::string::npos)
+      << "records without intervals (older journals) state none";
+  for (auto& r : records)
+    if (r.predicted) r.predicted->grinding_time_mean95 = {3420, 3780}, r.predicted->grinding_time_new_mill95 = {2880, 4680};
+  s.relation.scatter = 0.05;
+  std::string md = summary_markdown(s, records, resolved);
+  EXPECT_NE(md.find("the mean relation gives a grinding time of 0.95-1.05 h"), std::string::npos) << md;
+  EXPECT_NE(md.find("a new mill 0.80-1.30 h (the lab's mills scatter about the relation"), std::string::npos) << md;
+  s.relation.scatter_known = false;
+  md = summary_markdown(s, records, resolved);
+  EXPECT_NE(md.find("records no scatter of mills"), std::string::npos) << md;
+  records[12].predicted->grinding_time_new_mill95[1] = INFINITY;
+  md = summary_markdown(s, records, resolved);
+  EXPECT_NE(md.find("a new mill from 0.8 h with no upper bound"), std::string::npos) << md;
+}
+
 TEST(DecisionSummary, NamesTheFidelityAndTheAssumedParameters) {
   study::Study s = two_variable_study();
   s.confirm = study::Fidelity{};
@@ -310,6 +332,35 @@ TEST(Sensitivity, FrictionConditionsReadTheirRuns) {
 }
 
 // Two points of a friction sweep differ in nothing else: the label must say so.
+// The Kp figure's bands are the predictions' intervals: for the power law symmetric in ln Kp (the
+// band's ends multiply to Kp^2), and a new mill's band, wider, only where mills scatter.
+TEST(Charts, KpBandsAreThePredictionsIntervals) {
+  grinding::KpRelation r;
+  r.form = grinding::KpForm::power_law;
+  r.a = 1e-3, r.b = 0.8;
+  r.set_covariance(0.04, -0.01, 0.004);
+  r.fitted_min = 5, r.fitted_max = 20;
+  io::PlotSpec spec = kp_plot(r, {}, {}, false);
+  ASSERT_EQ(spec.series.size(), 2u) << "no scatter: no prediction band";
+  const io::Series& band = spec.series[0];
+  const io::Series& fit = spec.series[1];
+  ASSERT_EQ(band.x.size(), fit.x.size());
+  for (std::size_t k = 0; k < band.x.size(); k += 10) {
+    EXPECT_NEAR(band.y[k] * band.y_high[k], fit.y[k] * fit.y[k], 1e-9 * fit.y[k] * fit.y[k]) << "at E_W " << band.x[k];
+    EXPECT_LT(band.y[k], fit.y[k]);
+  }
+  r.scatter = 0.1;
+  r.degrees_of_freedom = 4;
+  spec = kp_plot(r, {}, {}, false);
+  ASSERT_EQ(spec.series.size(), 3u);
+  const io::Series& new_mill = spec.series[0];
+  const io::Series& mean = spec.series[1];
+  for (std::size_t k = 0; k < mean.x.size(); k += 10) {
+    EXPECT_LT(new_mill.y[k], mean.y[k]) << "at E_W " << mean.x[k];
+    EXPECT_GT(new_mill.y_high[k], mean.y_high[k]) << "at E_W " << mean.x[k];
+  }
+}
+
 TEST(Charts, DesignLabelNamesTheFrictionWhereASweepVariesIt) {
   study::Record r;
   r.design = {0.01, 0.006, 0.363, 0.725};
