@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """How well `millopt optimize --estimate` priced a run: its cost model against the journal.
 
-    bench/estimate_vs_actual.py results/optimize/paper-60L-tumbling
+    bench/estimate_vs_actual.py results/optimize/paper-60L-tumbling [WALL_SECONDS]
 
 Reads DIR/estimate.json (the probes' particle-steps per second by ball size) and
 DIR/journal.jsonl. For each record: the work the planner predicted for it when it proposed it
@@ -11,14 +11,20 @@ by fidelity and ball size:
   - work: predicted / done (the step count and ball count the model foresaw);
   - rate: wall time / (work done / the probe's rate) (the speed the probe measured).
 Their product is the whole error of a per-evaluation price. Also the estimate's totals against
-the run's: evaluations, evaluation seconds and wall time.
+the run's: evaluations, evaluation seconds and wall time. With WALL_SECONDS (the run's measured
+wall time, from its log's "N evaluations this run in ..."): the run's own evaluations priced by
+the cost model and replayed on the runner's schedule (bench/schedule_replay.py) against it.
 """
 import json
+import os
 import statistics
 import sys
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from schedule_replay import replay  # noqa: E402
 
-def main(out):
+
+def main(out, wall=None):
     est = json.load(open(out + "/estimate.json"))
     rate = {round(p["ball_diameter"], 6): p["particle_steps_per_second"] for p in est["per_ball_size"]}
     lines = [json.loads(l) for l in open(out + "/journal.jsonl") if l.strip()]
@@ -52,9 +58,25 @@ def main(out):
     print("\nestimate: %d evaluations, %.2f h of evaluation time, %.2f h wall with %d at once" % (
         est["evaluations"], est["evaluation_seconds"] / 3600, est["wall_seconds"] / 3600, est["parallel_evaluations"]))
     print("journal:  %d evaluations, %.2f h of evaluation time" % (len(rows), total / 3600))
+    # The run's own sequence priced by the cost model (predicted work, or the work done where a
+    # record has none, over the probe's rate) and replayed on the runner's schedule: the estimate
+    # the run would have had, had it known how many evaluations of which size it would make.
+    if wall:
+        by_index = {r["index"]: r for r in records}
+        lag = 10**9  # a sweep: no wait
+        try:
+            lag = json.load(open(out + "/study.resolved.json"))["resolved"]["optimizer"].get("batch_size", 1)
+        except (OSError, KeyError):
+            pass
+        price = lambda x: (x["work_ratio"] or 1.0) * x["wall"] / x["rate_ratio"]
+        explore = [price(x) for x in rows if by_index[x["index"]].get("proposal", {}).get("source") != "confirm"]
+        confirm = [price(x) for x in rows if by_index[x["index"]].get("proposal", {}).get("source") == "confirm"]
+        span, _ = replay(explore, confirm, est["parallel_evaluations"], lag)
+        print("this run's evaluations priced by the cost model and scheduled on %d workers: %.0f s; measured wall %.0f s"
+              " (measured / predicted %.2f)" % (est["parallel_evaluations"], span, wall, wall / span))
 
 
 if __name__ == "__main__":
-    if len(sys.argv) != 2:
+    if len(sys.argv) not in (2, 3):
         sys.exit(__doc__)
-    main(sys.argv[1])
+    main(sys.argv[1], float(sys.argv[2]) if len(sys.argv) == 3 else None)

@@ -9,6 +9,7 @@
 
 #include "build_info.h"
 #include "checkpoint.h"
+#include "cost_model.h"
 #include "interrupt.h"
 #include "dem/numerical_failure.h"
 #include "io/atomic_file.h"
@@ -52,6 +53,9 @@ std::optional<EvaluationTask> prepare(study::Record r, mill::MillScene scene, st
   if (st.too_soft())
     return refuse("balls too soft for this design: expected overlap " + std::to_string(st.expected_overlap_ratio * 100) +
                   " % of the radius");
+  // The proposer prices its own designs; a confirmation, a sweep point or an NLopt design gets
+  // its work here, so that every record can be set against its cost (bench/estimate_vs_actual.py).
+  if (!(r.proposal.predicted_work > 0)) r.proposal.predicted_work = predicted_work(scene);
   return EvaluationTask{std::move(r), std::move(scene), {}, {}};
 }
 
