@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """How well `millopt optimize --estimate` priced a run: its cost model against the journal.
 
-    bench/estimate_vs_actual.py results/optimize/paper-60L-tumbling [WALL_SECONDS]
+    bench/estimate_vs_actual.py results/optimize/paper-60L-tumbling [WALL_SECONDS [WORKERS]]
 
 Reads DIR/estimate.json (the probes' particle-steps per second by ball size) and
 DIR/journal.jsonl. For each record: the work the planner predicted for it when it proposed it
@@ -13,7 +13,8 @@ by fidelity and ball size:
 Their product is the whole error of a per-evaluation price. Also the estimate's totals against
 the run's: evaluations, evaluation seconds and wall time. With WALL_SECONDS (the run's measured
 wall time, from its log's "N evaluations this run in ..."): the run's own evaluations priced by
-the cost model and replayed on the runner's schedule (bench/schedule_replay.py) against it.
+the cost model and replayed on the runner's schedule (bench/schedule_replay.py) on WORKERS
+(default: the estimate's) against it.
 """
 import json
 import os
@@ -24,7 +25,7 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from schedule_replay import replay  # noqa: E402
 
 
-def main(out, wall=None):
+def main(out, wall=None, workers=None):
     est = json.load(open(out + "/estimate.json"))
     rate = {round(p["ball_diameter"], 6): p["particle_steps_per_second"] for p in est["per_ball_size"]}
     lines = [json.loads(l) for l in open(out + "/journal.jsonl") if l.strip()]
@@ -71,12 +72,13 @@ def main(out, wall=None):
         price = lambda x: (x["work_ratio"] or 1.0) * x["wall"] / x["rate_ratio"]
         explore = [price(x) for x in rows if by_index[x["index"]].get("proposal", {}).get("source") != "confirm"]
         confirm = [price(x) for x in rows if by_index[x["index"]].get("proposal", {}).get("source") == "confirm"]
-        span, _ = replay(explore, confirm, est["parallel_evaluations"], lag)
+        workers = workers or est["parallel_evaluations"]
+        span, _ = replay(explore, confirm, workers, lag)
         print("this run's evaluations priced by the cost model and scheduled on %d workers: %.0f s; measured wall %.0f s"
-              " (measured / predicted %.2f)" % (est["parallel_evaluations"], span, wall, wall / span))
+              " (measured / predicted %.2f)" % (workers, span, wall, wall / span))
 
 
 if __name__ == "__main__":
-    if len(sys.argv) not in (2, 3):
+    if len(sys.argv) not in (2, 3, 4):
         sys.exit(__doc__)
-    main(sys.argv[1], float(sys.argv[2]) if len(sys.argv) == 3 else None)
+    main(sys.argv[1], float(sys.argv[2]) if len(sys.argv) > 2 else None, int(sys.argv[3]) if len(sys.argv) > 3 else None)
