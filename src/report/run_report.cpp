@@ -323,36 +323,48 @@ ReportResult sweep_report(const std::string& dir, const json& resolved, ReportDo
 
   double xs = 1;
   const std::string x_name = axes[0]["variable"], x_title = axis_title(axes[0], xs);
-  // The series: every axis but the first.
-  std::string group_name;
-  for (std::size_t a = 1; a < axes.size(); ++a) group_name += (a > 1 ? ", " : "") + axes[a]["variable"].get<std::string>();
+  // The series: the second axis, one curve per value; a third and fourth axis make panels (one
+  // figure per combination of their values), so that no figure holds more curves than one axis has values.
+  const std::string group_name = axes.size() > 1 ? axes[1]["variable"].get<std::string>() : "";
+  const auto value_text = [](const json& r, const std::string& name) {
+    const json& v = r["point"][name];
+    return name + " = " + (v.is_string() ? v.get<std::string>() : number(v.get<double>(), 4));
+  };
   const auto x_of = [&](const json& r) {
     const json& v = r["point"][x_name];
     return v.is_string() ? (v == "rocking" ? 1.0 : 0.0) : v.get<double>() * xs;
   };
-  const auto group_of = [&](const json& r) {
-    if (group_name.empty()) return std::string("E_W");
+  const auto group_of = [&](const json& r) { return group_name.empty() ? std::string("E_W") : value_text(r, group_name); };
+  const auto panel_of = [&](const json& r) {
     std::string label;
-    for (std::size_t a = 1; a < axes.size(); ++a) {
-      const std::string name = axes[a]["variable"];
-      const json& v = r["point"][name];
-      label += (a > 1 ? ", " : "") + name + " = " + (v.is_string() ? v.get<std::string>() : number(v.get<double>(), 4));
-    }
+    for (std::size_t a = 2; a < axes.size(); ++a) label += (a > 2 ? ", " : "") + value_text(r, axes[a]["variable"]);
     return label;
   };
+  std::vector<std::string> panels;  // in the sweep's order
+  for (const auto& r : records)
+    if (std::find(panels.begin(), panels.end(), panel_of(r)) == panels.end()) panels.push_back(panel_of(r));
   json fixed = resolved["resolved"]["fixed"];
   for (const auto& a : axes) fixed.erase(a["variable"].get<std::string>());
   doc.heading("The sweep");
-  doc.paragraph("Swept: " + x_title + (group_name.empty() ? "" : ", one curve per " + group_name) + ". Fixed: " +
-                fixed.dump() + " (SI units); the rest as in the study below. Run directory: " + dir + ".");
+  std::string panel_axes;
+  for (std::size_t a = 2; a < axes.size(); ++a) panel_axes += (a > 2 ? " and " : "") + axes[a]["variable"].get<std::string>();
+  doc.paragraph("Swept: " + x_title + (group_name.empty() ? "" : ", one curve per " + group_name) +
+                (panel_axes.empty() ? "" : ", one figure per " + panel_axes + " (" + std::to_string(panels.size()) + ")") +
+                ". Fixed: " + fixed.dump() + " (SI units); the rest as in the study below. Run directory: " + dir + ".");
   doc.heading("Specific impact energy and power");
   const auto plot = [&](const std::string& name, const std::string& key, const std::string& err, double scale,
                         const std::string& title, const std::string& y_label) {
-    io::PlotSpec spec = quantity_plot(records, x_of, group_of, key, err, scale, true);
-    spec.title = title;
-    spec.x_label = x_title;
-    spec.y_label = y_label;
-    doc.figure(fig.draw(name, spec), title);
+    for (std::size_t k = 0; k < panels.size(); ++k) {
+      Records in_panel;
+      for (const auto& r : records)
+        if (panel_of(r) == panels[k]) in_panel.push_back(r);
+      io::PlotSpec spec = quantity_plot(in_panel, x_of, group_of, key, err, scale, true);
+      const std::string panel_title = title + (panels[k].empty() ? "" : " (" + panels[k] + ")");
+      spec.title = panel_title;
+      spec.x_label = x_title;
+      spec.y_label = y_label;
+      doc.figure(fig.draw(panels.size() > 1 ? name + "_" + std::to_string(k + 1) : name, spec), panel_title);
+    }
   };
   plot("specific_impact_energy", "specific_impact_energy", "specific_impact_energy_stderr", 1.0,
        "Specific impact energy E_W (Eq. 10) against " + x_title, "E_W [J/(kg s)], error bars: standard error");

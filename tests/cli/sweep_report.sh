@@ -28,6 +28,37 @@ figures=$(ls "$work/full/figures" | wc -l)
 grep -q 'ILLUSTRATIVE' "$work/full/report.md" || fail "the illustrative calibration is not flagged"
 grep -q 'Study as given' "$work/full/report.md" || fail "the resolved study is missing"
 
+# A third axis makes panels: the 4 points again at another fill, as a 3-axis sweep (journal and
+# resolved study rewritten, no DEM): one figure per fill value, each naming its panel, with one
+# curve per value of the second axis.
+mkdir "$work/three"
+python3 - "$work/full" "$work/three" <<'PY'
+import json, sys
+src, dst = sys.argv[1], sys.argv[2]
+resolved = json.load(open(src + "/study.resolved.json"))
+fill = resolved["resolved"]["fixed"]["fill"]
+resolved["resolved"]["sweep"].append({"variable": "fill", "unit": "-", "values": [fill, fill + 0.05]})
+resolved["resolved"]["points"] *= 2
+json.dump(resolved, open(dst + "/study.resolved.json", "w"))
+lines = open(src + "/journal.jsonl").read().splitlines()
+records = [json.loads(l) for l in lines[1:]]
+with open(dst + "/journal.jsonl", "w") as out:
+    out.write(lines[0] + "\n")
+    for k, f in enumerate([fill, fill + 0.05]):
+        for r in records:
+            r = dict(r, index=r["index"] + k * len(records), point=dict(r["point"], fill=f))
+            r["design"] = dict(r["design"], fill=f)
+            out.write(json.dumps(r) + "\n")
+PY
+"$millopt" report "$work/three" > "$work/three.log" || fail "report of a 3-axis sweep exited $? ($(tail -2 "$work/three.log"))"
+grep -q "one figure per fill (2)" "$work/three/report.md" || fail "the 3-axis sweep's report does not name its panels"
+for k in 1 2; do
+  [[ -s $work/three/figures/specific_impact_energy_$k.png ]] || fail "panel $k of E_W missing"
+done
+[[ $(grep -c "Specific impact energy E_W (Eq. 10) against .* (fill = " "$work/three/report.md") -ge 2 ]] ||
+  fail "the panels' captions do not name their fill"
+[[ -e $work/three/figures/specific_impact_energy.png ]] && fail "a 3-axis sweep also drew the unpanelled figure"
+
 # A sweep cut after two points: the report says so; the resumed sweep matches the full one.
 mkdir "$work/part"
 cp "$work/full/study.resolved.json" "$work/part/"
