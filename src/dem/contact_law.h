@@ -68,7 +68,7 @@ struct HertzMindlin {
 // separations and the overlap, and every sum over contacts stay double. A contact's force and
 // spring then differ from double by up to about 1e-6 of their terms (float's unit rounding is
 // 6e-8, compounded through the law; tests/dem/single_precision_test.cpp bounds it), far below a
-// finite run's statistical error (README, "Single precision in the law").
+// finite run's statistical error (bench/README.md, "Single precision in the law").
 template <class Law>
 struct SinglePrecision : Law {
   using real = float;

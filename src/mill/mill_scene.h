@@ -37,7 +37,7 @@ struct RunSettings {
   int threads = 1;
   // Which speed E_W uses (both are recorded). The normal one by default: with the full relative
   // speed, the re-contacts of balls sliding along a wall or a fin ("chatter") count their sliding
-  // speed as impact speed and dominate E_W (see README).
+  // speed as impact speed and dominate E_W (docs/physics.md, "E_W: which speed Eq. 10 counts").
   ImpactSpeed impact_speed = ImpactSpeed::normal;
   // The contact law's arithmetic; the state and every sum stay double (contact_law.h).
   dem::LawPrecision law_precision = dem::LawPrecision::double_precision;
