@@ -94,11 +94,14 @@ add_test(NAME cli.checkpoint_resume
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/checkpoint_resume.sh $<TARGET_FILE:millopt> ${CMAKE_CURRENT_SOURCE_DIR}/inputs)
 set_tests_properties(cli.checkpoint_resume PROPERTIES LABELS "cli" TIMEOUT 300)
 # The docs: the reference pages against the loaders' key lists and real outputs (both directions),
-# and the commands, paths and links shown in README.md and docs/.
+# the commands, paths and links shown in README.md and docs/, and every command of README.md and
+# docs/tutorial.md run in a sandbox at a toy fidelity (about a minute).
 add_test(NAME docs.reference_keys COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/docs/reference_keys.py ${CMAKE_SOURCE_DIR} $<TARGET_FILE:millopt>)
 set_tests_properties(docs.reference_keys PROPERTIES LABELS "docs" TIMEOUT 300)
 add_test(NAME docs.commands_and_links COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/docs/commands_and_links.py ${CMAKE_SOURCE_DIR} $<TARGET_FILE:millopt>)
 set_tests_properties(docs.commands_and_links PROPERTIES LABELS "docs")
+add_test(NAME docs.commands_run COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/docs/commands_run.py ${CMAKE_SOURCE_DIR} $<TARGET_FILE:millopt>)
+set_tests_properties(docs.commands_run PROPERTIES LABELS "docs" TIMEOUT 300)
 
 # Values that are almost surely a unit slip (a pot in litres, a D50 in micrometres, N/Nc in per
 # cent): refused with the slip named, or warned; relative paths that do not resolve.
