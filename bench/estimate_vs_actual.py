@@ -8,7 +8,8 @@ DIR/journal.jsonl. For each record: the work the planner predicted for it when i
 (`proposal.predicted_work`, particle-steps; absent for confirmations), the work it did
 (steps x simulated balls), and its wall time. Two ratios per record, printed with their medians
 by fidelity and ball size:
-  - work: predicted / done (the step count and ball count the model foresaw);
+  - work: predicted / done (the step count and ball count the model foresaw; the probe's work
+    factor, the settling's overrun, left out);
   - rate: wall time / (work done / the probe's rate) (the speed the probe measured).
 Their product is the whole error of a per-evaluation price. Also the estimate's totals against
 the run's: evaluations, evaluation seconds and wall time. With WALL_SECONDS (the run's measured
@@ -28,6 +29,8 @@ from schedule_replay import replay  # noqa: E402
 def main(out, wall=None, workers=None):
     est = json.load(open(out + "/estimate.json"))
     rate = {round(p["ball_diameter"], 6): p["particle_steps_per_second"] for p in est["per_ball_size"]}
+    # The settling's overrun the probe saw (estimate.json before 2026-12-18 has none: 1).
+    factor = {round(p["ball_diameter"], 6): p.get("work_factor", 1.0) for p in est["per_ball_size"]}
     lines = [json.loads(l) for l in open(out + "/journal.jsonl") if l.strip()]
     records = [r for r in lines[1:] if "design" in r]
     rows = []
@@ -69,12 +72,12 @@ def main(out, wall=None, workers=None):
             lag = json.load(open(out + "/study.resolved.json"))["resolved"]["optimizer"].get("batch_size", 1)
         except (OSError, KeyError):
             pass
-        price = lambda x: (x["work_ratio"] or 1.0) * x["wall"] / x["rate_ratio"]
+        price = lambda x: (x["work_ratio"] or 1.0) * factor[x["d"]] * x["wall"] / x["rate_ratio"]
         explore = [price(x) for x in rows if by_index[x["index"]].get("proposal", {}).get("source") != "confirm"]
         confirm = [price(x) for x in rows if by_index[x["index"]].get("proposal", {}).get("source") == "confirm"]
         workers = workers or est["parallel_evaluations"]
         span, _ = replay(explore, confirm, workers, lag)
-        print("this run's evaluations priced by the cost model and scheduled on %d workers: %.0f s; measured wall %.0f s"
+        print("this run's evaluations priced by the cost model (with the probes' work factors) and scheduled on %d workers: %.0f s; measured wall %.0f s"
               " (measured / predicted %.2f)" % (workers, span, wall, wall / span))
 
 

@@ -1,5 +1,6 @@
 #include "cost_model.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -26,12 +27,29 @@ double predicted_work(const mill::MillScene& s) {
   return simulated_balls(s) * steps;
 }
 
-double CostModel::probe_rate(mill::MillScene s) {
+double makespan(const std::vector<double>& explore, const std::vector<double>& confirm, int workers, int lag) {
+  std::vector<double> free(static_cast<std::size_t>(std::max(1, workers)), 0.0), finish;
+  double ready = 0, end = 0;  // ready: when evaluations 0 .. k - lag have all finished
+  for (std::size_t k = 0; k < explore.size(); ++k) {
+    if (lag >= 1 && k >= static_cast<std::size_t>(lag)) ready = std::max(ready, finish[k - lag]);
+    auto w = std::min_element(free.begin(), free.end());
+    *w = std::max(*w, ready) + explore[k];
+    finish.push_back(*w);
+    end = std::max(end, *w);
+  }
+  for (double& f : free) f = std::max(f, end);
+  for (double c : confirm) *std::min_element(free.begin(), free.end()) += c;
+  return *std::max_element(free.begin(), free.end());
+}
+
+Probe CostModel::probe(mill::MillScene s) {
   // The first part of a real evaluation: the settling the study asks for, then two short batches
   // of the tumbling charge, whose rate is the one that prices the evaluation. A probe of the first
   // few hundred steps would time balls still falling from their lattice, without contacts, and
   // read several times too fast.
   mill::resolve_auto_time_step(s);
+  const double foreseen = predicted_work(s);
+  mill::MillScene extended = s;  // the evaluation with the settling the probe needs
   s.run.warmup_revolutions = 0;
   s.run.sample_revolutions = 2;
   s.run.batch_revolutions = 0.05;
@@ -42,19 +60,39 @@ double CostModel::probe_rate(mill::MillScene s) {
     steps += b.duration / s.run.time_step;
     seconds += b.wall_time;
   }
-  return steps * r.simulated_balls / seconds;
+  extended.run.settle_time = std::max(extended.run.settle_time, r.settle_time);
+  return {steps * r.simulated_balls / seconds, predicted_work(extended) / foreseen};
 }
 
 void CostModel::observe(const study::Record& r) {
   if (!r.measured || r.wall_time <= 0) return;
   const double balls = r.measured->simulated_balls > 0 ? r.measured->simulated_balls : r.balls;
-  work_[r.design.ball_diameter] += balls * static_cast<double>(r.measured->steps);
+  const double done = balls * static_cast<double>(r.measured->steps);
+  work_[r.design.ball_diameter] += done;
   seconds_[r.design.ball_diameter] += r.wall_time;
+  if (r.proposal.predicted_work > 0) {
+    predicted_work_[r.design.ball_diameter] += r.proposal.predicted_work;
+    factor_work_[r.design.ball_diameter] += done;
+  }
+}
+
+double CostModel::work_factor(double d) const {
+  if (const auto w = predicted_work_.find(d); w != predicted_work_.end()) return factor_work_.at(d) / w->second;
+  double best = std::numeric_limits<double>::infinity(), f = 1.0;
+  const auto consider = [&](double size, double factor) {
+    if (std::abs(std::log(size / d)) < best) {
+      best = std::abs(std::log(size / d));
+      f = factor;
+    }
+  };
+  for (const auto& [size, w] : predicted_work_) consider(size, factor_work_.at(size) / w);
+  for (const auto& [size, p] : probe_) consider(size, p.work_factor);
+  return f;
 }
 
 double CostModel::rate(double d) const {
   if (const auto w = work_.find(d); w != work_.end()) return w->second / seconds_.at(d);
-  if (const auto p = probe_.find(d); p != probe_.end()) return p->second;
+  if (const auto p = probe_.find(d); p != probe_.end()) return p->second.rate;
   // The nearest size known, measured or probed.
   double best = std::numeric_limits<double>::infinity(), r = default_rate;
   const auto consider = [&](double size, double rate) {
@@ -64,7 +102,7 @@ double CostModel::rate(double d) const {
     }
   };
   for (const auto& [size, w] : work_) consider(size, w / seconds_.at(size));
-  for (const auto& [size, rate] : probe_) consider(size, rate);
+  for (const auto& [size, p] : probe_) consider(size, p.rate);
   return r;
 }
 

@@ -164,15 +164,15 @@ Estimate estimate_cost(const study::Study& st, CostModel& cost, optimizer::Propo
     }
     mill::MillScene s = probe_scene;
     mill::resolve_auto_time_step(s);
-    double rate = given_rate;
+    Probe probe{given_rate, 1.0};
     if (given_rate <= 0) try {
-        rate = CostModel::probe_rate(probe_scene);
+        probe = CostModel::probe(probe_scene);
       } catch (const std::exception& e) {
         std::printf("estimate: the probe of the %.1f mm design failed (%s)\n", d * 1e3, e.what());
         continue;
       }
-    cost.set_probe(d, rate);
-    json row = {{"ball_diameter", d}, {"particle_steps_per_second", rate}};
+    cost.set_probe(d, probe);
+    json row = {{"ball_diameter", d}, {"particle_steps_per_second", probe.rate}, {"work_factor", probe.work_factor}};
     if (!st.sweep) {
       const double work = predicted_work(s), sec = cost.predicted_seconds(s);
       explore_cost.push_back(sec);
@@ -195,14 +195,18 @@ Estimate estimate_cost(const study::Study& st, CostModel& cost, optimizer::Propo
   double cpu = 0;
   int evaluations = 0;
   json parts = json::object();
+  std::vector<double> queue, confirm_queue;  // each evaluation's price, in the runner's order
+  int lag = std::max(1, st.optimizer.batch_size);
   if (st.sweep) {
     for (const auto& p : st.sweep->points()) {
       mill::MillScene s = study::scene_of_point(st.space, st.fixed, *st.sweep, p).scene;
       mill::resolve_auto_time_step(s);
-      cpu += cost.predicted_seconds(s);
+      queue.push_back(cost.predicted_seconds(s));
+      cpu += queue.back();
       ++evaluations;
     }
     parts["points"] = evaluations;
+    lag = evaluations;  // a sweep's points do not wait for one another
   } else {
     const int budget = proposer ? proposer->budget() : st.optimizer.max_evaluations;
     double initial = 0;
@@ -211,23 +215,27 @@ Estimate estimate_cost(const study::Study& st, CostModel& cost, optimizer::Propo
       n0 = std::min(budget, optimizer::initial_design_size(st));
       for (int k = 0; k < n0; ++k) {
         const auto p = proposer->propose(k, {}, {});
-        if (p) initial += cost.predicted_seconds(resolved_scene(st, p->design, st.explore));
+        if (p) queue.push_back(cost.predicted_seconds(resolved_scene(st, p->design, st.explore)));
+        if (p) initial += queue.back();
       }
     }
     const double per = n0 > 0 ? initial / n0 : mean(explore_cost);
     cpu = initial + per * (budget - n0);
+    queue.resize(static_cast<std::size_t>(std::max(budget, static_cast<int>(queue.size()))), per);
     evaluations = budget;
     parts = {{"initial_designs", n0}, {"initial_design_seconds", initial}, {"later_evaluations", budget - n0},
              {"seconds_per_later_evaluation", per}};
     if (st.confirm) {
       const double c = mean(confirm_cost) * st.confirm_designs;
+      confirm_queue.assign(static_cast<std::size_t>(st.confirm_designs), mean(confirm_cost));
       parts.update({{"confirm_evaluations", st.confirm_designs}, {"confirm_seconds", c}});
       cpu += c;
       evaluations += st.confirm_designs;
     }
   }
   Estimate e;
-  e.wall_seconds = cpu / std::max(1, parallel);
+  // Scheduled, not divided: unequal evaluations and the optimiser's batches leave workers idle.
+  e.wall_seconds = makespan(queue, confirm_queue, parallel, lag);
   e.document = {{"study", st.name}, {"workers", workers}, {"threads", threads}, {"parallel_evaluations", parallel},
                 {"per_ball_size", sizes}, {"evaluations", evaluations}, {"evaluation_seconds", cpu},
                 {"wall_seconds", e.wall_seconds}, {"parts", parts},
@@ -237,6 +245,8 @@ Estimate estimate_cost(const study::Study& st, CostModel& cost, optimizer::Propo
     for (const auto& r : sizes) {
       std::printf("estimate: %.1f mm balls: %.3g particle-steps/s", r["ball_diameter"].get<double>() * 1e3,
                   r["particle_steps_per_second"].get<double>());
+      if (r.value("work_factor", 1.0) != 1.0)
+        std::printf(", the settling it needs adds %.0f %%", 100 * (r["work_factor"].get<double>() - 1));
       if (r.contains("explore_seconds"))
         std::printf(", %.3g particle-steps, %s an evaluation (%s)", r["explore_work"].get<double>(),
                     hours(r["explore_seconds"]).c_str(), st.explore.name.c_str());
@@ -409,7 +419,8 @@ int run_study(const RunOptions& o) {
     try {
       std::ifstream in(o.out + "/estimate.json");
       for (const auto& r : json::parse(in).at("per_ball_size"))
-        cost.set_probe(r.at("ball_diameter").get<double>(), r.at("particle_steps_per_second").get<double>());
+        cost.set_probe(r.at("ball_diameter").get<double>(),
+                       {r.at("particle_steps_per_second").get<double>(), r.value("work_factor", 1.0)});
       std::printf("rates from %s/estimate.json; the ETA follows the evaluations' own as they finish\n", o.out.c_str());
     } catch (const std::exception&) {
       std::printf("note: %s/estimate.json does not read as an estimate: ignored\n", o.out.c_str());

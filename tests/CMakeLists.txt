@@ -71,6 +71,8 @@ add_test(NAME cli.sweep_report
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/sweep_report.sh $<TARGET_FILE:millopt> ${CMAKE_CURRENT_SOURCE_DIR}/inputs
                  ${CMAKE_SOURCE_DIR}/results)
 set_tests_properties(cli.sweep_report PROPERTIES LABELS "cli" TIMEOUT 600)
+# Label "runner": the sanitizer stage does not build the runner (.ci/run).
+millopt_add_test(runner_test LABELS runner SOURCES runner/cost_model_test.cpp LIBS millopt_runner)
 millopt_add_test(report_test LABELS io
   SOURCES report/report_document_test.cpp report/decision_test.cpp report/paper_findings_test.cpp
   LIBS millopt_report)
