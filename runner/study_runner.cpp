@@ -145,7 +145,6 @@ struct Estimate {
 
 Estimate estimate_cost(const study::Study& st, CostModel& cost, optimizer::Proposer* proposer, int parallel,
                        int workers, int threads, double given_rate) {
-  const bool print = true;
   json sizes = json::array();
   std::vector<double> explore_cost, confirm_cost;
   for (double d : ball_sizes(st)) {
@@ -241,22 +240,20 @@ Estimate estimate_cost(const study::Study& st, CostModel& cost, optimizer::Propo
                 {"wall_seconds", e.wall_seconds}, {"parts", parts},
                 {"rates", given_rate > 0 ? "given with --rate" : "probed on this machine"},
                 {"note", "the later evaluations are priced like the mean of the initial design; the surrogate's choices may differ"}};
-  if (print) {
-    for (const auto& r : sizes) {
-      std::printf("estimate: %.1f mm balls: %.3g particle-steps/s", r["ball_diameter"].get<double>() * 1e3,
-                  r["particle_steps_per_second"].get<double>());
-      if (r.value("work_factor", 1.0) != 1.0)
-        std::printf(", the settling it needs adds %.0f %%", 100 * (r["work_factor"].get<double>() - 1));
-      if (r.contains("explore_seconds"))
-        std::printf(", %.3g particle-steps, %s an evaluation (%s)", r["explore_work"].get<double>(),
-                    hours(r["explore_seconds"]).c_str(), st.explore.name.c_str());
-      if (r.contains("confirm_seconds")) std::printf(", %s confirming", hours(r["confirm_seconds"]).c_str());
-      std::printf("\n");
-    }
-    std::printf("estimate: %d evaluations, %s of evaluation time, %s wall time with %d at once (%d worker%s x %d thread%s)\n",
-                evaluations, hours(cpu).c_str(), hours(e.wall_seconds).c_str(), parallel, workers, workers == 1 ? "" : "s",
-                threads, threads == 1 ? "" : "s");
+  for (const auto& r : sizes) {
+    std::printf("estimate: %.1f mm balls: %.3g particle-steps/s", r["ball_diameter"].get<double>() * 1e3,
+                r["particle_steps_per_second"].get<double>());
+    if (r.value("work_factor", 1.0) != 1.0)
+      std::printf(", the settling it needs adds %.0f %%", 100 * (r["work_factor"].get<double>() - 1));
+    if (r.contains("explore_seconds"))
+      std::printf(", %.3g particle-steps, %s an evaluation (%s)", r["explore_work"].get<double>(),
+                  hours(r["explore_seconds"]).c_str(), st.explore.name.c_str());
+    if (r.contains("confirm_seconds")) std::printf(", %s confirming", hours(r["confirm_seconds"]).c_str());
+    std::printf("\n");
   }
+  std::printf("estimate: %d evaluations, %s of evaluation time, %s wall time with %d at once (%d worker%s x %d thread%s)\n",
+              evaluations, hours(cpu).c_str(), hours(e.wall_seconds).c_str(), parallel, workers, workers == 1 ? "" : "s",
+              threads, threads == 1 ? "" : "s");
   return e;
 }
 
