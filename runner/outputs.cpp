@@ -31,19 +31,13 @@ std::string num(double v) {
   return s.str();
 }
 
-// An interval [low, high]; an unbounded end (the interval's Kp reaching 0) or an unknown one is null.
-json interval_json(const std::array<double, 2>& v) {
-  const auto end = [](double x) { return std::isfinite(x) ? json(x) : json(nullptr); };
-  return json::array({end(v[0]), end(v[1])});
-}
-
 json ranked_json(const report::Standing& d, const study::Record& r) {
   return {{"index", d.index}, {"design", r.design}, {"fidelity", r.fidelity}, {"objective", d.objective},
           {"interval95", {d.lower95, d.upper95}}, {"log_sd", d.log_sd}, {"log_difference", d.log_difference},
           {"log_difference_sd", d.log_difference_sd}, {"distinguishable", d.distinguishable},
           {"grinding_time", r.predicted->grinding_time}, {"grinding_time_stderr", r.predicted->grinding_time_stderr},
-          {"grinding_time_mean95", interval_json(r.predicted->grinding_time_mean95)},
-          {"grinding_time_new_mill95", interval_json(r.predicted->grinding_time_new_mill95)},
+          {"grinding_time_mean95", study::interval_json(r.predicted->grinding_time_mean95)},
+          {"grinding_time_new_mill95", study::interval_json(r.predicted->grinding_time_new_mill95)},
           {"specific_energy", r.predicted->specific_energy}, {"throughput", r.predicted->throughput},
           {"power", r.measured->power.mean}, {"ball_mass", r.ball_mass}, {"extrapolated", r.predicted->extrapolated}};
 }

@@ -16,9 +16,7 @@ double number_at(const json& j, const char* key, double fallback = NAN) {
   const auto it = j.find(key);
   return it == j.end() || it->is_null() ? fallback : it->get<double>();
 }
-// A time interval [low, high]: JSON has no infinity, so an unbounded end (the interval's Kp
-// reaching 0) is null, read back as +inf. Absent (older journals): NaN.
-json interval(const std::array<double, 2>& v) { return json::array({number(v[0]), number(v[1])}); }
+// interval_json's null ends read back as +inf; absent (older journals): NaN.
 std::array<double, 2> interval_at(const json& j, const char* key) {
   const auto it = j.find(key);
   if (it == j.end() || !it->is_array() || it->size() != 2) return {NAN, NAN};
@@ -38,6 +36,8 @@ Status status_of(const std::string& s) {
 }
 
 }  // namespace
+
+json interval_json(const std::array<double, 2>& v) { return json::array({number(v[0]), number(v[1])}); }
 
 void to_json(json& j, const Design& d) {
   j = {{"ball_diameter", d.ball_diameter}, {"fin_height", d.fin_height}, {"fill", d.fill},
@@ -103,8 +103,8 @@ void to_json(json& j, const Record& r) {
               {"throughput", p->throughput}, {"objective", p->objective},
               {"objective_log_noise", p->objective_log_noise}, {"extrapolated", p->extrapolated}});
     if (std::isfinite(p->grinding_time_mean95[0])) {  // not for records read from older journals
-      j["grinding_time_mean95"] = interval(p->grinding_time_mean95);
-      j["grinding_time_new_mill95"] = interval(p->grinding_time_new_mill95);
+      j["grinding_time_mean95"] = interval_json(p->grinding_time_mean95);
+      j["grinding_time_new_mill95"] = interval_json(p->grinding_time_new_mill95);
     }
   }
   j["wall_time"] = r.wall_time;
