@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <utility>
+#include <vector>
 
 #include "mill/mill_run.h"
 #include "mill/pot_slice.h"
@@ -76,34 +78,35 @@ void CostModel::observe(const study::Record& r) {
   }
 }
 
-double CostModel::work_factor(double d) const {
-  if (const auto w = predicted_work_.find(d); w != predicted_work_.end()) return factor_work_.at(d) / w->second;
-  double best = std::numeric_limits<double>::infinity(), f = 1.0;
-  const auto consider = [&](double size, double factor) {
+namespace {
+
+// The value of the ball size nearest to d (in ln d) among `known`, the first of equals winning;
+// `fallback` where none is known.
+double nearest(double d, const std::vector<std::pair<double, double>>& known, double fallback) {
+  double best = std::numeric_limits<double>::infinity(), v = fallback;
+  for (const auto& [size, value] : known)
     if (std::abs(std::log(size / d)) < best) {
       best = std::abs(std::log(size / d));
-      f = factor;
+      v = value;
     }
-  };
-  for (const auto& [size, w] : predicted_work_) consider(size, factor_work_.at(size) / w);
-  for (const auto& [size, p] : probe_) consider(size, p.work_factor);
-  return f;
+  return v;
+}
+
+}  // namespace
+
+// Measured sizes before probed ones: a size measured and probed takes its measurement.
+double CostModel::work_factor(double d) const {
+  std::vector<std::pair<double, double>> known;
+  for (const auto& [size, w] : predicted_work_) known.emplace_back(size, factor_work_.at(size) / w);
+  for (const auto& [size, p] : probe_) known.emplace_back(size, p.work_factor);
+  return nearest(d, known, 1.0);
 }
 
 double CostModel::rate(double d) const {
-  if (const auto w = work_.find(d); w != work_.end()) return w->second / seconds_.at(d);
-  if (const auto p = probe_.find(d); p != probe_.end()) return p->second.rate;
-  // The nearest size known, measured or probed.
-  double best = std::numeric_limits<double>::infinity(), r = default_rate;
-  const auto consider = [&](double size, double rate) {
-    if (std::abs(std::log(size / d)) < best) {
-      best = std::abs(std::log(size / d));
-      r = rate;
-    }
-  };
-  for (const auto& [size, w] : work_) consider(size, w / seconds_.at(size));
-  for (const auto& [size, p] : probe_) consider(size, p.rate);
-  return r;
+  std::vector<std::pair<double, double>> known;
+  for (const auto& [size, w] : work_) known.emplace_back(size, w / seconds_.at(size));
+  for (const auto& [size, p] : probe_) known.emplace_back(size, p.rate);
+  return nearest(d, known, default_rate);
 }
 
 }  // namespace millopt::runner

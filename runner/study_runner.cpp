@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <numeric>
 #include <iostream>
 #include <map>
 #include <set>
@@ -191,8 +192,6 @@ Estimate estimate_cost(const study::Study& st, CostModel& cost, optimizer::Propo
     for (double x : v) s += x / static_cast<double>(v.size());
     return v.empty() ? 0.0 : s;
   };
-  double cpu = 0;
-  int evaluations = 0;
   json parts = json::object();
   std::vector<double> queue, confirm_queue;  // each evaluation's price, in the runner's order
   int lag = std::max(1, st.optimizer.batch_size);
@@ -201,11 +200,9 @@ Estimate estimate_cost(const study::Study& st, CostModel& cost, optimizer::Propo
       mill::MillScene s = study::scene_of_point(st.space, st.fixed, *st.sweep, p).scene;
       mill::resolve_auto_time_step(s);
       queue.push_back(cost.predicted_seconds(s));
-      cpu += queue.back();
-      ++evaluations;
     }
-    parts["points"] = evaluations;
-    lag = evaluations;  // a sweep's points do not wait for one another
+    parts["points"] = queue.size();
+    lag = static_cast<int>(queue.size());  // a sweep's points do not wait for one another
   } else {
     const int budget = proposer ? proposer->budget() : st.optimizer.max_evaluations;
     double initial = 0;
@@ -214,24 +211,24 @@ Estimate estimate_cost(const study::Study& st, CostModel& cost, optimizer::Propo
       n0 = std::min(budget, optimizer::initial_design_size(st));
       for (int k = 0; k < n0; ++k) {
         const auto p = proposer->propose(k, {}, {});
-        if (p) queue.push_back(cost.predicted_seconds(resolved_scene(st, p->design, st.explore)));
-        if (p) initial += queue.back();
+        if (p) {
+          queue.push_back(cost.predicted_seconds(resolved_scene(st, p->design, st.explore)));
+          initial += queue.back();
+        }
       }
     }
     const double per = n0 > 0 ? initial / n0 : mean(explore_cost);
-    cpu = initial + per * (budget - n0);
-    queue.resize(static_cast<std::size_t>(std::max(budget, static_cast<int>(queue.size()))), per);
-    evaluations = budget;
+    queue.resize(static_cast<std::size_t>(budget), per);  // the later evaluations
     parts = {{"initial_designs", n0}, {"initial_design_seconds", initial}, {"later_evaluations", budget - n0},
              {"seconds_per_later_evaluation", per}};
     if (st.confirm) {
-      const double c = mean(confirm_cost) * st.confirm_designs;
       confirm_queue.assign(static_cast<std::size_t>(st.confirm_designs), mean(confirm_cost));
-      parts.update({{"confirm_evaluations", st.confirm_designs}, {"confirm_seconds", c}});
-      cpu += c;
-      evaluations += st.confirm_designs;
+      parts.update({{"confirm_evaluations", st.confirm_designs}, {"confirm_seconds", mean(confirm_cost) * st.confirm_designs}});
     }
   }
+  const int evaluations = static_cast<int>(queue.size() + confirm_queue.size());
+  const double cpu = std::accumulate(queue.begin(), queue.end(), 0.0) +
+                     std::accumulate(confirm_queue.begin(), confirm_queue.end(), 0.0);
   Estimate e;
   // Scheduled, not divided: unequal evaluations and the optimiser's batches leave workers idle.
   e.wall_seconds = makespan(queue, confirm_queue, parallel, lag);
