@@ -18,7 +18,7 @@ import subprocess
 import sys
 
 sys.dont_write_bytecode = True  # no __pycache__ in the source tree
-from check import fail, finish, millopt, root  # noqa: E402
+from check import fail, fences, finish, millopt, root  # noqa: E402
 
 
 def run_help(args):
@@ -43,33 +43,15 @@ def slug(heading):
 
 
 def anchors(page):
-    lines, inside = [], False
-    for line in open(page, encoding="utf-8").read().splitlines():
-        if line.startswith("```"):
-            inside = not inside
-        elif not inside:
-            lines.append(line)
-    return {slug(h) for h in re.findall(r"^#+ (.*)$", "\n".join(lines), re.M)}
+    return {slug(h) for h in re.findall(r"^#+ (.*)$", "\n".join(fences(page)[1]), re.M)}
 
 
 commands_seen = 0
 for page in pages:
     rel = os.path.relpath(page, root)
-    text = open(page, encoding="utf-8").read()
-
     # Commands: code blocks (with their line continuations joined) and inline code.
-    snippets, prose_lines, block = [], [], None
-    for line in text.splitlines():
-        if line.startswith("```"):
-            if block is None:
-                block = []
-            else:
-                snippets += "\n".join(block).replace("\\\n", " ").splitlines()
-                block = None
-        elif block is not None:
-            block.append(line)
-        else:
-            prose_lines.append(line)
+    blocks, prose_lines = fences(page)
+    snippets = [line for _, _, block in blocks for line in block.replace("\\\n", " ").splitlines()]
     prose = "\n".join(prose_lines)
     snippets += re.findall(r"`([^`\n]+)`", prose)
     for s in snippets:

@@ -26,7 +26,7 @@ import tempfile
 import time
 
 sys.dont_write_bytecode = True  # no __pycache__ in the source tree
-from check import fail, finish, millopt, root  # noqa: E402
+from check import fail, fences, finish, millopt, root  # noqa: E402
 
 PAGES = ["README.md", "docs/tutorial.md"]
 SKIP = {  # a command's first word: why it does not run here
@@ -179,27 +179,17 @@ def is_calibration_output(doc):
 
 def steps(page):
     """The page's steps in order: ("run", command) and ("write", path, text)."""
-    out, block, lang, intro, last_prose = [], None, None, None, ""
-    for line in open(os.path.join(root, page), encoding="utf-8").read().splitlines():
-        if line.startswith("```"):
-            if block is None:
-                block, lang, intro = [], line[3:].strip(), last_prose
-            else:
-                text = "\n".join(block)
-                if lang == "sh":
-                    for command in re.sub(r"\s*\\\n\s*", " ", text).splitlines():
-                        command = re.sub(r"(^|\s)#.*$", "", command).strip()
-                        if command:
-                            out.append(("run", command))
-                elif lang == "json":
-                    named = re.findall(r"`([\w./-]+/[\w.-]+\.json)`", intro)
-                    if named and intro.rstrip().endswith(":"):
-                        out.append(("write", named[-1], text))
-                block = None
-        elif block is not None:
-            block.append(line)
-        elif line.strip():
-            last_prose = line
+    out = []
+    for lang, intro, text in fences(os.path.join(root, page))[0]:
+        if lang == "sh":
+            for command in re.sub(r"\s*\\\n\s*", " ", text).splitlines():
+                command = re.sub(r"(^|\s)#.*$", "", command).strip()
+                if command:
+                    out.append(("run", command))
+        elif lang == "json":
+            named = re.findall(r"`([\w./-]+/[\w.-]+\.json)`", intro)
+            if named and intro.rstrip().endswith(":"):
+                out.append(("write", named[-1], text))
     return out
 
 
