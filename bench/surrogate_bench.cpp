@@ -12,6 +12,9 @@
 //
 //   build/bench/surrogate_bench [--seeds 20] [--grid results/surrogate-grid/grid.csv] [--csv out.csv]
 //                               [--methods eqi,aei,nei,ei,LN_BOBYQA,LN_COBYLA,GN_DIRECT_L,random]
+//                               [--problems mill,valley,two,DEM] [--trace] [--no-timing]
+// Beside the regret, each table gives the median regret of the best design evaluated (by its true
+// value): a perfect recommendation's, so that the search's failures are told from the answer's.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -158,6 +161,14 @@ std::vector<study::Record> run(const study::Study& s, const Problem& pb, std::ui
   return records;
 }
 
+// The least true value among the first n evaluated designs: what a perfect recommendation would
+// give, so that a regret well above it blames the recommendation and one near it the search.
+double best_evaluated_truth(const std::vector<study::Record>& r, std::size_t n, const Problem& pb) {
+  double best = INFINITY;
+  for (std::size_t i = 0; i < std::min(n, r.size()); ++i) best = std::min(best, pb.truth(r[i].design));
+  return best;
+}
+
 double best_observed_truth(const std::vector<study::Record>& r, std::size_t n, const Problem& pb) {
   double best = INFINITY, truth = NAN;
   for (std::size_t i = 0; i < std::min(n, r.size()); ++i)
@@ -242,6 +253,7 @@ double quantile(std::vector<double> v, double q) {
 int main(int argc, char** argv) {
   int seeds = 20;
   std::string grid_file, csv_file, method_list = "eqi,aei,nei,ei,LN_BOBYQA,LN_COBYLA,GN_DIRECT_L,random";
+  std::string problem_filter;  // comma-separated prefixes of problem names (empty: all)
   bool timing = true, trace = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -251,8 +263,9 @@ int main(int argc, char** argv) {
     else if (a == "--methods" && i + 1 < argc) method_list = argv[++i];
     else if (a == "--no-timing") timing = false;
     else if (a == "--trace") trace = true;
+    else if (a == "--problems" && i + 1 < argc) problem_filter = argv[++i];
     else {
-      std::fprintf(stderr, "usage: surrogate_bench [--seeds N] [--grid FILE] [--csv FILE] [--methods a,b,...] [--no-timing]\n");
+      std::fprintf(stderr, "usage: surrogate_bench [--seeds N] [--grid FILE] [--csv FILE] [--methods a,b,...] [--problems mill,valley,two,DEM] [--trace] [--no-timing]\n");
       return 2;
     }
   }
@@ -275,11 +288,18 @@ int main(int argc, char** argv) {
                         [&grid](const study::Design& d) { return grid.interpolate(d, false); },
                         [&grid](const study::Design& d) { return grid.interpolate(d, true); }});
   }
-  const std::vector<int> budgets = {10, 15, 20, 30, 40, 60};
+  // 64: a third of the recorded grid's 192 designs, issue 29's budget for it.
+  const std::vector<int> budgets = {10, 15, 20, 30, 40, 60, 64};
   std::FILE* csv = csv_file.empty() ? nullptr : std::fopen(csv_file.c_str(), "w");
-  if (csv) std::fprintf(csv, "problem,method,evaluations,seed,regret\n");
+  if (csv) std::fprintf(csv, "problem,method,evaluations,seed,regret,best_evaluated_regret\n");
 
   for (auto& pb : problems) {
+    if (!problem_filter.empty()) {
+      bool keep = false;
+      std::string prefix;
+      for (std::stringstream ss(problem_filter); std::getline(ss, prefix, ',');) keep |= pb.name.rfind(prefix, 0) == 0;
+      if (!keep) continue;
+    }
     const study::Study& space = pb.name.rfind("DEM", 0) == 0 ? grid_space : base;
     if (pb.name.rfind("DEM", 0) == 0) {
       pb.optimum = INFINITY;  // a multilinear interpolant takes its minimum at a grid node
@@ -287,10 +307,10 @@ int main(int argc, char** argv) {
     } else {
       pb.optimum = optimum_of(space, pb.truth);
     }
-    std::printf("\n## %s (optimum %.6g)\n\n| method | evaluations | median regret | 90th percentile |\n|---|---|---|---|\n",
+    std::printf("\n## %s (optimum %.6g)\n\n| method | evaluations | median regret | 90th percentile | median, best evaluated |\n|---|---|---|---|---|\n",
                 pb.name.c_str(), pb.optimum);
     for (const auto& m : methods) {
-      std::map<int, std::vector<double>> regret;
+      std::map<int, std::vector<double>> regret, searched;
       for (int seed = 1; seed <= seeds; ++seed) {
         study::Study s = space;
         s.optimizer.seed = static_cast<std::uint32_t>(seed);
@@ -307,7 +327,10 @@ int main(int argc, char** argv) {
             const double sd = pb.noise_of ? pb.noise_of(d) : pb.noise;
             r.push_back(record_of(k, d, pb.truth(d) * std::exp(sd * z(rng)), sd));
           }
-          for (int b : budgets) regret[b].push_back(best_observed_truth(r, b, pb) / pb.optimum - 1);
+          for (int b : budgets) {
+            regret[b].push_back(best_observed_truth(r, b, pb) / pb.optimum - 1);
+            searched[b].push_back(best_evaluated_truth(r, b, pb) / pb.optimum - 1);
+          }
         } else if (m == "eqi" || m == "aei" || m == "nei" || m == "ei") {
           s.optimizer.algorithm = "surrogate";
           s.optimizer.acquisition = m;
@@ -337,7 +360,9 @@ int main(int argc, char** argv) {
               std::printf("  %.0f mm: predicted %.4g (relative sd %.3g), truth %.4g\n", size * 1e3, optimizer::objective_of_rate(s, p.mean),
                           std::sqrt(p.variance) / std::abs(p.mean), pb.truth(d));
             }
-          }          for (int b : budgets) {
+          }
+          for (int b : budgets) {
+            searched[b].push_back(best_evaluated_truth(r, b, pb) / pb.optimum - 1);
             if (b < optimizer::initial_design_size(s)) {
               regret[b].push_back(best_observed_truth(r, b, pb) / pb.optimum - 1);
               continue;
@@ -352,15 +377,16 @@ int main(int argc, char** argv) {
             s.optimizer.max_evaluations = b;
             const auto r = run(s, pb, 1000 + seed, b);
             regret[b].push_back(best_observed_truth(r, b, pb) / pb.optimum - 1);
+            searched[b].push_back(best_evaluated_truth(r, b, pb) / pb.optimum - 1);
           }
         }
       }
       for (int b : budgets) {
-        std::printf("| %s | %d | %.2f %% | %.2f %% |\n", m.c_str(), b, 100 * quantile(regret[b], 0.5),
-                    100 * quantile(regret[b], 0.9));
+        std::printf("| %s | %d | %.2f %% | %.2f %% | %.2f %% |\n", m.c_str(), b, 100 * quantile(regret[b], 0.5),
+                    100 * quantile(regret[b], 0.9), 100 * quantile(searched[b], 0.5));
         if (csv)
           for (std::size_t i = 0; i < regret[b].size(); ++i)
-            std::fprintf(csv, "%s,%s,%d,%zu,%.6g\n", pb.name.c_str(), m.c_str(), b, i + 1, regret[b][i]);
+            std::fprintf(csv, "%s,%s,%d,%zu,%.6g,%.6g\n", pb.name.c_str(), m.c_str(), b, i + 1, regret[b][i], searched[b][i]);
       }
       std::fflush(stdout);
     }

@@ -208,12 +208,20 @@ GpHyperparameters GaussianProcess::fit(const Eigen::MatrixXd& X, const Eigen::Ve
     const Eigen::MatrixXd* X;
     const Eigen::VectorXd *y, *noise;
     int shared_without;
-  } data{&X, &ys, &ns, s.shared_without};
+    long d;
+    double prior_mean, prior_sd;
+  } data{&X, &ys, &ns, s.shared_without, d, s.log_length_scale_prior_mean, s.log_length_scale_prior_sd};
   const auto objective = [](const std::vector<double>& t, std::vector<double>& grad, void* p) {
     const Data& dd = *static_cast<Data*>(p);
     const Eigen::VectorXd theta = Eigen::Map<const Eigen::VectorXd>(t.data(), static_cast<long>(t.size()));
     Eigen::VectorXd g;
-    const double v = gp_log_marginal_likelihood(*dd.X, *dd.y, *dd.noise, theta, grad.empty() ? nullptr : &g, dd.shared_without);
+    double v = gp_log_marginal_likelihood(*dd.X, *dd.y, *dd.noise, theta, grad.empty() ? nullptr : &g, dd.shared_without);
+    if (dd.prior_sd > 0 && std::isfinite(v))  // the length scales' prior: a MAP fit
+      for (long j = 0; j < dd.d; ++j) {
+        const double z = (theta(j) - dd.prior_mean) / dd.prior_sd;
+        v -= 0.5 * z * z;
+        if (!grad.empty()) g(j) -= z / dd.prior_sd;
+      }
     if (!grad.empty()) {
       for (std::size_t k = 0; k < grad.size(); ++k) grad[k] = std::isfinite(v) ? g(static_cast<long>(k)) : 0.0;
     }

@@ -22,8 +22,8 @@
 // agree from being taken as exact.
 //
 // The outputs are standardised (zero mean, unit variance) before fitting; predictions are in the
-// original units. Hyperparameters maximise the log marginal likelihood, multi-start, with NLopt's
-// L-BFGS on the analytic gradient.
+// original units. Hyperparameters maximise the log marginal likelihood plus a log-normal prior on
+// the length scales (GpFitSettings), multi-start, with NLopt's L-BFGS on the analytic gradient.
 #include <Eigen/Dense>
 #include <cstdint>
 
@@ -51,6 +51,15 @@ struct GpFitSettings {
   double max_discrete_length_scale = 1.0;
   double min_noise_variance = 1e-6, max_noise_variance = 1.0;
   double min_signal_variance = 0.05, max_signal_variance = 20.0;
+  // A normal prior on each ln(length scale), median 0.5 (half the coded range; 95 % within
+  // 0.19-1.33), so that the fit is a posterior mode, not a maximum likelihood (sd 0: none).
+  // Bunched data make the likelihood flat in the long length scales: on the recorded DEM grid
+  // (results/surrogate-grid), after 40 evaluations near one design, maximum likelihood fitted
+  // 2.2 and 1.9 along fin height and J and predicted the true optimum, a third of the range
+  // away, 57 % slower than it is (6.6 standard deviations off); the surrogate never went there.
+  // The prior is about as strong as BoTorch's former Gamma(3, 6) (mean 0.5); data that keep
+  // showing a long length scale still get one (tests/optimizer/gaussian_process_test.cpp).
+  double log_length_scale_prior_mean = -0.6931471805599453, log_length_scale_prior_sd = 0.5;
 };
 
 struct GpPrediction {

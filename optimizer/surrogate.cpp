@@ -12,6 +12,17 @@
 
 namespace millopt::optimizer {
 
+namespace {
+// A bound on replicates: a design whose posterior standard deviation is below this fraction of
+// one evaluation's noise (the information of 1 / 0.5^2 = 4 replicates) is not proposed again.
+// With noise, eqi (and ei, aei) keep finding a little improvement in the incumbent's quantile
+// by sampling beside it, while a model fitted to such bunched data grows sure that nothing far
+// away is better: on the recorded DEM grid (results/surrogate-grid) eqi spent 40 of 60
+// evaluations within 0.06 of one design 10 % above the optimum. With the floor the proposals
+// go to the edge of what is known, which widens while the incumbent stops changing.
+constexpr double replicate_sd_floor = 0.5;
+}  // namespace
+
 int initial_design_size(const study::Study& study) {
   if (study.optimizer.initial_designs > 0) return study.optimizer.initial_designs;
   return 2 * (DesignCoding(study.space).dimensions() + 1);
@@ -94,12 +105,14 @@ std::optional<Proposed> SurrogateProposer::propose(int k, const std::vector<stud
   }
 
   double largest_raw = 0;
+  bool floor_on = true;
   const auto score = [&](const Eigen::VectorXd& u) {
     const study::Design design = coding_.decode(u);
     if (context_.admissible && !context_.admissible(design)) return 0.0;
     const Eigen::VectorXd snapped = coding_.encode(design);
     for (long i = 0; i < gp.inputs().rows(); ++i)  // the same seed would give the same numbers again
       if ((gp.inputs().row(i).transpose() - snapped).squaredNorm() < 1e-12) return 0.0;
+    if (floor_on && gp.predict(snapped).variance < replicate_sd_floor * replicate_sd_floor * tau2) return 0.0;
     double a = acquisition(snapped);
     if (power) {
       const GpPrediction pp = power->predict(snapped);
@@ -112,7 +125,11 @@ std::optional<Proposed> SurrogateProposer::propose(int k, const std::vector<stud
 
   // Each listed ball size in turn, the other coordinates by NLopt.
   Eigen::VectorXd best_u(d);
-  const double best = maximise_over_levels(score, d, coding_.ball_dimension(), coding_.ball_levels(), best_u);
+  double best = maximise_over_levels(score, d, coding_.ball_dimension(), coding_.ball_levels(), best_u);
+  if (!(best > 0)) {  // every design is known to within the floor: the acquisition alone decides
+    floor_on = false;
+    best = maximise_over_levels(score, d, coding_.ball_dimension(), coding_.ball_levels(), best_u);
+  }
   const double noise_sd = std::sqrt(tau2);
   if (opt.stop_improvement > 0 && k >= n0 + d && largest_raw < opt.stop_improvement * noise_sd) return std::nullopt;
 

@@ -137,6 +137,25 @@ TEST(GaussianProcess, FitRecoversTheLengthScalesOfTheSamplingProcess) {
   EXPECT_GE(fitted.log_marginal_likelihood(), truth.log_marginal_likelihood() - 1e-6);
 }
 
+// Data bunched along x1 (every point within 0.02 of x1 = 0.9), varying along x0 only: the
+// likelihood cannot see a length scale along x1 and, alone, runs it to its bound (20); the
+// prior keeps it near half the range, so the model stays unsure away from the bunch.
+TEST(GaussianProcess, BunchedDataDoNotGiveAnUnboundedLengthScale) {
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> u(0, 1);
+  Eigen::MatrixXd X(30, 2);
+  Eigen::VectorXd y(30);
+  for (long i = 0; i < X.rows(); ++i) {
+    X.row(i) << u(rng), 0.9 + 0.02 * u(rng);
+    y(i) = std::sin(3 * X(i, 0));
+  }
+  const Eigen::VectorXd noise = Eigen::VectorXd::Constant(30, 1e-4);
+  const GpHyperparameters h = GaussianProcess::fit(X, y, noise);
+  EXPECT_LT(h.length_scales(1), 2.0);
+  const GaussianProcess gp(X, y, noise, h);
+  EXPECT_GT(std::sqrt(gp.predict(Eigen::Vector2d(0.5, 0.3)).variance), 0.1) << "sure, far from the bunch";
+}
+
 TEST(GaussianProcess, BelievedObservationKeepsTheMeanAndShrinksTheVariance) {
   Eigen::MatrixXd X(3, 1);
   X << 0.1, 0.5, 0.9;

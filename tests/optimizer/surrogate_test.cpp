@@ -100,6 +100,37 @@ TEST(Surrogate, SolvesANoisyQuadraticToWithinItsNoise) {
   EXPECT_GE(within, 4) << "of 5 seeds, recommended designs within the noise (2 %) of the optimum";
 }
 
+// The bound on replicates: on a noisy (4 %) bowl whose minimum lies on two bounds, as the
+// recorded DEM grid's does, eqi without it kept sampling beside its incumbent (21 of the 38
+// records within 0.02 of one design); with it, 8.
+TEST(Surrogate, DoesNotKeepReplicatingItsIncumbent) {
+  const study::Study s = quadratic_study(38);
+  const double noise = 0.04;
+  ProposalContext ctx;
+  ctx.study = &s;
+  SurrogateProposer proposer(ctx);
+  const DesignCoding coding(s.space);
+  const auto truth = [](const Eigen::VectorXd& u) {
+    const Eigen::Vector3d d = u - Eigen::Vector3d(0.0, 0.62, 1.0);
+    return 1.0 + 2.0 * d(0) * d(0) + 3.0 * d(1) * d(1) + 1.0 * d(2) * d(2);
+  };
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> z(0, 1);
+  std::vector<study::Record> records;
+  for (int k = 0; k < 38; ++k) {
+    const auto p = proposer.propose(k, records, {});
+    ASSERT_TRUE(p);
+    records.push_back(record(k, p->design, truth(coding.encode(p->design)) * std::exp(noise * z(rng)), noise));
+  }
+  int cluster = 0;  // the most records within 0.02 of one record
+  for (const auto& a : records) {
+    int n = 0;
+    for (const auto& b : records) n += (coding.encode(a.design) - coding.encode(b.design)).norm() < 0.02;
+    cluster = std::max(cluster, n);
+  }
+  EXPECT_LE(cluster, 10) << "records within 0.02 of one design";
+}
+
 TEST(Surrogate, ProposalsAreAFunctionOfTheRecordsAndTheSeed) {
   const study::Study s = quadratic_study(20);
   const auto records = run(s, 0.01, 3);
