@@ -88,7 +88,10 @@ struct Scene {
   using Step = StepWith<>;
   dem::Particles particles;
   std::unique_ptr<Walls> walls;
-  mill::ImpactLedger ledger{max_threads, mill::ImpactSpeed::full};
+  // "full_once"'s hold, kept across rebuilds: 16 steps, more than a mill run derives at this 10 us
+  // step (one contact duration, about 3 steps), so that the carry-over is priced on the dear side.
+  static constexpr long hold_steps = 16;
+  mill::ImpactLedger ledger{max_threads, mill::ImpactSpeed::full, {hold_steps, mill::standard_gravity * hold_steps * time_step}};
   std::size_t bytes = 0;  // particles, walls and ledger
   double time = 0.0;      // [s] where the last engine left the clock
   std::uint64_t balls_expected_ = 0;  // the scene's ball count, which a cached charge must match
@@ -151,6 +154,7 @@ struct Scene {
     s.start_time = time;  // the pot's pose follows the clock
     s.time_step = time_step;
     s.threads = threads;
+    s.parting_memory = hold_steps;
     return s;
   }
 };

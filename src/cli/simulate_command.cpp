@@ -84,7 +84,7 @@ int simulate(const SimulateOptions& o) {
   for (const auto& w : result.warnings) std::printf("warning: %s\n", w.c_str());
   std::printf("E_W   = %.4g +- %.2g J/(kg s)  (%s relative speed)\n", result.specific_impact_energy.mean,
               result.specific_impact_energy.stderr_,
-              scene.run.impact_speed == mill::ImpactSpeed::full ? "full" : "normal");
+              mill::impact_speed_name(scene.run.impact_speed));
   std::printf("power = %.4g +- %.2g W", result.power.mean, result.power.stderr_);
   if (scene.rocking) std::printf(", swing %.4g +- %.2g W", result.swing_power.mean, result.swing_power.stderr_);
   std::printf("\ncollisions %ld in %.3f s sampled; %ld steps in %.1f s (%.3g particle-steps/s, %d threads)\n",

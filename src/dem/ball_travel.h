@@ -3,6 +3,8 @@
 // have moved, so that a boundary can screen the balls near its surfaces once and look only at
 // those for several steps (src/mill/pot_walls.h), as the pair stage does with its candidates.
 
+#include <cstdint>
+
 namespace millopt::dem {
 
 struct BallTravel {
@@ -11,6 +13,8 @@ struct BallTravel {
   bool reset = true;
   // Otherwise: no ball has moved more than this since the count last started [m].
   double since_reset = 0.0;
+  // The step's stamp (impact_sink.h), with which a boundary marks where a ball left a surface.
+  std::uint32_t step = 1;
 };
 
 }  // namespace millopt::dem

@@ -81,6 +81,7 @@ struct ContactForce {
   R normal;             // normal magnitude after the no-tension clamp [N]
   bool clamped;         // the dashpot would have pulled: force set to zero
   R dissipated;         // energy the dashpots, the slider and the clamp remove in this step [J]
+  R dissipated_normal;  // its normal part: the normal dashpot and the clamp [J]
 };
 
 // One contact: normal spring-dashpot without tension, tangential spring-dashpot on the
@@ -104,7 +105,8 @@ template <class Law, class R = double>
   // Normal: the work of the force beyond its elastic part, (F_el - F_n) v_n dt; with the clamp
   // the elastic energy released while separating is lost too.
   const R half_dt_per_mass = R(0.5) * dt / m_eff;  // one division for both loss terms
-  R dissipated = (fn_elastic - fn) * (vn + half_dt_per_mass * fn) * dt;
+  const R dissipated_normal = (fn_elastic - fn) * (vn + half_dt_per_mass * fn) * dt;
+  R dissipated = dissipated_normal;
 
   const Bare3<R> vt = v_rel - vn * n;
   // Rotate the stored displacement into the current tangent plane, keeping its length.
@@ -128,7 +130,7 @@ template <class Law, class R = double>
   spring.z = sliding ? reset * ft.z : spring.z;
   // Tangential: the work done on the contact less the change of the spring's stored energy.
   dissipated += -(dot(ft, vt) + R(3.5) * half_dt_per_mass * dot(ft, ft)) * dt - (R(0.5) * s.kt * dot(spring, spring) - stored_before);
-  return {fn * n + ft, ft, fn, clamped, dissipated};
+  return {fn * n + ft, ft, fn, clamped, dissipated, dissipated_normal};
 }
 
 }  // namespace millopt::dem

@@ -66,6 +66,9 @@ struct EngineSettings {
   // NeighborList); the boundary must then be uniform along z.
   double periodic_z = 0.0, periodic_z_lower = 0.0;
   double start_time = 0.0;  // [s] the clock at step 0 (to go on from a state another engine left)
+  // Steps for which a pair's parting is kept across neighbour rebuilds (the sink's hold:
+  // mill/impact_ledger.h); older ones are forgotten there.
+  long parting_memory = 1L << 31;
 };
 
 // Wall time spent in each stage [s], summed over the steps taken.
@@ -137,6 +140,7 @@ class Engine {
     w.array(max_overlap_);
     for (const Tally& t : tallies_) {
       w.value(t.dissipated);
+      w.value(t.dissipated_normal);
       w.value(t.max_speed2);
       w.value(t.step_speed2);
       w.value(t.displacement);
@@ -159,6 +163,7 @@ class Engine {
       throw StateMismatch("saved engine tallies of another thread count");
     for (Tally& t : tallies_) {
       t.dissipated = r.value<double>();
+      t.dissipated_normal = r.value<double>();
       t.max_speed2 = r.value<double>();
       t.step_speed2 = r.value<double>();
       t.displacement = r.value<double>();
@@ -191,6 +196,12 @@ class Engine {
     for (auto& t : tallies_) { w += t.dissipated; t.dissipated = 0.0; }
     return w;
   }
+  // Its normal part (the normal dashpot and the no-tension clamp) since the last call [J]; then cleared.
+  double take_normal_dissipation() {
+    double w = 0;
+    for (auto& t : tallies_) { w += t.dissipated_normal; t.dissipated_normal = 0.0; }
+    return w;
+  }
   // Largest ball speed times the step since the last call, relative to the smallest radius; then cleared.
   double take_max_step_travel() {
     double v = 0;
@@ -217,6 +228,7 @@ class Engine {
   struct ForceView { double *fx, *fy, *fz, *tx, *ty, *tz; };
   struct alignas(64) Tally {  // per thread, on its own cache line
     double dissipated = 0.0;    // by ball-ball contacts [J]
+    double dissipated_normal = 0.0;  // its normal part [J]
     double max_speed2 = 0.0;    // [m^2/s^2]
     double step_speed2 = 0.0;   // in the last drift [m^2/s^2]
     double displacement = 0.0;  // largest in the thread's range since the last build [m]
@@ -229,6 +241,7 @@ class Engine {
     if (!s.gravity.allFinite()) throw std::invalid_argument("gravity must be finite");
     if (s.threads < 1) throw std::invalid_argument("thread count must be at least 1");
     if (!std::isfinite(s.start_time)) throw std::invalid_argument("start time must be finite, in s");
+    if (s.parting_memory < 0 || s.parting_memory > (1L << 31)) throw std::invalid_argument("parting memory must be 0 to 2^31 steps");
     if (p.size() == 0) throw std::invalid_argument("a simulation needs at least one particle");
     if (s.skin == 0.0) s.skin = 0.4 * p.max_radius();
     if (!(s.contact_skin >= 0.0) || !std::isfinite(s.contact_skin))
@@ -239,7 +252,8 @@ class Engine {
 
   void rebuild() {
     try {
-      list_.build(p_, [this](const std::vector<std::uint32_t>& order) { boundary_.permute(order); });
+      list_.build(p_, [this](const std::vector<std::uint32_t>& order) { boundary_.permute(order); }, step_stamp(step_),
+                  static_cast<std::uint32_t>(settings_.parting_memory));
     } catch (const std::runtime_error& e) {
       // Balls flung far apart within one step: the grid cannot hold them. Name the one that moved most.
       std::size_t worst = 0;
@@ -275,6 +289,7 @@ class Engine {
     f(settings_.threads, "thread count");
     f(settings_.periodic_z, "periodic length");
     f(settings_.periodic_z_lower, "periodic bound");
+    f(settings_.parting_memory, "parting memory");
   }
 
   // After a drift: two balls have closed by at most twice the fastest ball's travel since the
@@ -353,7 +368,7 @@ class Engine {
   void evaluate_forces(bool kick, bool drift) {
     const double t0 = omp_get_wtime();
     // travel_ restarts from zero after a refresh of the candidates (below).
-    boundary_.begin_force_evaluation(time_, BallTravel{refresh_candidates_, travel_});
+    boundary_.begin_force_evaluation(time_, BallTravel{refresh_candidates_, travel_, step_stamp(step_)});
     const int T = settings_.threads;
     const bool periodic = list_.periodic();
     escaped_.assign(T, no_particle);
@@ -390,12 +405,14 @@ class Engine {
     Halo& h = halo_[t];
     for (auto* v : {&h.fx, &h.fy, &h.fz, &h.tx, &h.ty, &h.tz}) std::fill(v->begin(), v->end(), 0.0);
     ContactBatch& batch = batches_[t];
-    PairTally tally{0, max_overlap_[t], 0.0};
+    PairTally tally{0, max_overlap_[t], 0.0, 0.0};
     const double *__restrict x = p_.x.data(), *__restrict y = p_.y.data(), *__restrict z = p_.z.data();
     const double* __restrict radius = p_.radius.data();
     const std::uint32_t *__restrict owner = list_.owner.data(), *__restrict partner = list_.partner.data();
     const double* __restrict shift_z = list_.shift_z.data();
     std::uint8_t* __restrict touching = list_.touching.data();
+    std::uint32_t* __restrict parted = list_.parted.data();
+    const std::uint32_t now = step_stamp(step_);
     batch.size = 0;
     // i's centre minus j's, squared, and r_i + r_j, for list pair k.
     const auto gap = [&](std::uint32_t k) {
@@ -403,12 +420,13 @@ class Engine {
       const Plain3 d = pair_separation<Periodic>(x, y, z, shift_z, i, j, k);
       return std::pair{dot(d, d), Uniform ? uniform_.radius + uniform_.radius : radius[i] + radius[j]};
     };
-    // Pass 1 for pair k: kept when touching; a pair that has come apart loses its spring (integer
-    // arithmetic, so that the only branch is on the rare end of a contact).
+    // Pass 1 for pair k: kept when touching; a pair that has come apart loses its spring and
+    // notes the step (integer arithmetic, so that the only branch is on the rare end of a contact).
     const auto filter = [&](std::uint32_t k, double dist2, double rsum) {
       const bool apart = dist2 >= rsum * rsum;  // false for a NaN: it counts as touching, to surface it
       if (touching[k] & static_cast<std::uint8_t>(apart)) {
         touching[k] = 0;
+        parted[k] = now;
         list_.spring_x[k] = list_.spring_y[k] = list_.spring_z[k] = 0.0;
       }
       batch.offer(k, !apart);
@@ -441,12 +459,14 @@ class Engine {
     clamps_[t] += tally.clamps;
     max_overlap_[t] = tally.worst_overlap;
     tallies_[t].dissipated += tally.dissipated;
+    tallies_[t].dissipated_normal += tally.dissipated_normal;
   }
 
   struct PairTally {
     long clamps;
-    double worst_overlap;  // relative to the smaller radius
-    double dissipated;     // [J]
+    double worst_overlap;      // relative to the smaller radius
+    double dissipated;         // [J]
+    double dissipated_normal;  // [J]
   };
 
   // Passes 2 and 3: the law over the batch, then springs, onsets and forces out, in batch order.
@@ -460,16 +480,19 @@ class Engine {
     const ForceView target[2] = {own, {hl.fx.data(), hl.fy.data(), hl.fz.data(), hl.tx.data(), hl.ty.data(), hl.tz.data()}};
     const std::size_t halo_first = list_.range_end(t);
     const LawLanes& f = b.law;
+    const std::uint32_t now = step_stamp(step_);
     for (std::size_t h = 0; h < b.size; ++h) {
       const std::uint32_t k = b.pair[h], i = b.ball_i[h], j = b.ball_j[h];
       list_.spring_x[k] = f.sx[h]; list_.spring_y[k] = f.sy[h]; list_.spring_z[k] = f.sz[h];
       if (!list_.touching[k]) {
         list_.touching[k] = 1;
-        sink_.on_impact(t, ContactKind::ball_ball, b.impact_mass[h], b.normal_speed[h], std::sqrt(b.speed2[h]));
+        sink_.on_impact(t, ContactKind::ball_ball, b.impact_mass[h], b.normal_speed[h], std::sqrt(b.speed2[h]),
+                        steps_apart(list_.parted[k], now));
       }
       const double ri = Uniform ? uniform_.radius : p_.radius[i], rj = Uniform ? uniform_.radius : p_.radius[j];
       tally.clamps += f.clamped[h];
       tally.dissipated += f.dissipated[h];
+      tally.dissipated_normal += f.dissipated_normal[h];
       if (f.overlap[h] > tally.worst_overlap * std::min(ri, rj)) {  // rare: only when the record is beaten
         tally.worst_overlap = f.overlap[h] / std::min(ri, rj);
         tallies_[t].max_overlap_ball = p_.id[i];

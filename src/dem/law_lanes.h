@@ -22,8 +22,9 @@ struct LawLanes {
   // In: the unit normal towards this ball, the overlap [m], the relative velocity at the contact
   // point [m/s], m* [kg] and R* [m] (see contact_force); in and out: the tangential spring [m].
   alignas(64) Lanes<double> nx, ny, nz, overlap, vx, vy, vz, m_eff, r_eff, sx, sy, sz;
-  // Out: the force on this ball [N], its tangential part [N], the losses [J], the clamp.
-  alignas(64) Lanes<double> fx, fy, fz, tx, ty, tz, dissipated;
+  // Out: the force on this ball [N], its tangential part [N], the losses and their normal part
+  // [J], the clamp.
+  alignas(64) Lanes<double> fx, fy, fz, tx, ty, tz, dissipated, dissipated_normal;
   alignas(64) Lanes<std::uint8_t> clamped;
 
   // Lane h's inputs, for callers that fill the lanes one contact at a time.
@@ -46,7 +47,7 @@ struct LawLanes {
     double *__restrict io_sx = sx.data(), *__restrict io_sy = sy.data(), *__restrict io_sz = sz.data();
     double *__restrict out_fx = fx.data(), *__restrict out_fy = fy.data(), *__restrict out_fz = fz.data();
     double *__restrict out_tx = tx.data(), *__restrict out_ty = ty.data(), *__restrict out_tz = tz.data();
-    double* __restrict out_loss = dissipated.data();
+    double *__restrict out_loss = dissipated.data(), *__restrict out_loss_n = dissipated_normal.data();
     std::uint8_t* __restrict out_clamped = clamped.data();
     const std::size_t n_lanes = size;
     // ivdep, not omp simd: the latter gives `spring` per-lane storage that gcc then cannot vectorise.
@@ -61,6 +62,7 @@ struct LawLanes {
       out_fx[h] = f.force.x; out_fy[h] = f.force.y; out_fz[h] = f.force.z;
       out_tx[h] = f.tangential.x; out_ty[h] = f.tangential.y; out_tz[h] = f.tangential.z;
       out_loss[h] = f.dissipated;
+      out_loss_n[h] = f.dissipated_normal;
       out_clamped[h] = f.clamped;
     }
   }

@@ -24,7 +24,7 @@ class PlaneWalls {
     history_.resize(balls, static_cast<int>(walls_.size()));
   }
 
-  void begin_force_evaluation(double /*time*/, const BallTravel& /*travel*/) {}  // tests every ball
+  void begin_force_evaluation(double /*time*/, const BallTravel& travel) { history_.now = travel.step; }  // tests every ball
   void permute(const std::vector<std::uint32_t>& order) { history_.permute(order); }
   const char* escape_cause() const { return "ball passed through a wall"; }
 
@@ -58,18 +58,27 @@ class PlaneWalls {
     for (auto& t : dissipated_) { d += t.value; t.value = 0.0; }
     return d;
   }
+  // Its normal part (normal dashpot and clamp) since the last call [J]; then cleared.
+  double take_normal_dissipation() {
+    double d = 0;
+    for (auto& t : dissipated_) { d += t.normal; t.normal = 0.0; }
+    return d;
+  }
 
  private:
   template <class Law, class Sink>
   void flush(SurfaceBatch& batch, Particles& p, double dt, int thread, Sink& sink) {
     batch.flush<Law>(params_, dt, p, history_, thread, sink,
-                     [&](const Vec3&, const Vec3&, double loss) { dissipated_[thread].value += loss; });
+                     [&](const Vec3&, const Vec3&, double loss, double normal) {
+                       dissipated_[thread].value += loss;
+                       dissipated_[thread].normal += normal;
+                     });
   }
 
   std::vector<PlaneWall> walls_;
   ContactParams params_;
   WallHistory history_;
-  struct alignas(64) Tally { double value = 0.0; };
+  struct alignas(64) Tally { double value = 0.0, normal = 0.0; };
   std::vector<Tally> dissipated_ = std::vector<Tally>(256);  // per thread (at most 256, as scenes allow)
 };
 

@@ -45,8 +45,8 @@ struct SurfaceBatch {
   }
 
   // The law over the batch; then, contact by contact: the spring back to the history, an onset to
-  // the sink, force and torque onto the ball's arrays, and each(force, point, losses) for the
-  // caller's tallies. Leaves the batch empty.
+  // the sink, force and torque onto the ball's arrays, and each(force, point, losses, normal
+  // losses) for the caller's tallies. Leaves the batch empty.
   template <class Law, class Sink, class Each>
   void flush(const ContactParams& params, double dt, Particles& p, WallHistory& h, int thread, Sink& sink,
              Each&& each) {
@@ -56,13 +56,14 @@ struct SurfaceBatch {
       h.spring[3 * s] = law.sx[lane]; h.spring[3 * s + 1] = law.sy[lane]; h.spring[3 * s + 2] = law.sz[lane];
       if (!h.touching[s]) {
         h.touch(i, s);
-        sink.on_impact(thread, kind[lane], law.m_eff[lane], normal_speed[lane], std::sqrt(speed2[lane]));
+        sink.on_impact(thread, kind[lane], law.m_eff[lane], normal_speed[lane], std::sqrt(speed2[lane]),
+                       steps_apart(h.parted[s], h.now));
       }
       const Vec3 n(law.nx[lane], law.ny[lane], law.nz[lane]), f(law.fx[lane], law.fy[lane], law.fz[lane]);
       const Vec3 torque = -p.radius[i] * n.cross(Vec3(law.tx[lane], law.ty[lane], law.tz[lane]));
       p.fx[i] += f.x(); p.fy[i] += f.y(); p.fz[i] += f.z();
       p.tx[i] += torque.x(); p.ty[i] += torque.y(); p.tz[i] += torque.z();
-      each(f, Vec3(px[lane], py[lane], pz[lane]), law.dissipated[lane]);
+      each(f, Vec3(px[lane], py[lane], pz[lane]), law.dissipated[lane], law.dissipated_normal[lane]);
     }
     law.size = 0;
   }

@@ -67,7 +67,13 @@ EwDefinition ew_definition(const mill::MillScene& s, double initial_d50, double 
   json& m = d.must_match;
   m["/contact/model"] = dem::contact_law_name(s.law);
   m["/contact/damping"] = s.damping_ratio;  // zeta, resolved from "critical" or a restitution
-  m["/run/impact_speed"] = s.run.impact_speed == mill::ImpactSpeed::full ? "full" : "normal";
+  m["/run/impact_speed"] = mill::impact_speed_name(s.run.impact_speed);
+  // Its rule is part of the definition: as set, since "auto" follows each design's balls.
+  if (s.run.impact_speed == mill::ImpactSpeed::full_once) {
+    const auto setting = [](double v) { return v >= 0 ? json(v) : json("auto"); };
+    m["/run/collision_hold_time"] = setting(s.run.collision_hold_time);
+    m["/run/collision_min_normal_speed"] = setting(s.run.collision_min_normal_speed);
+  }
   m["/balls/friction"] = s.balls.friction;
   m["/wall/friction"] = s.wall.friction;
   m["/balls/density"] = s.balls.density;

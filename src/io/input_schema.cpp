@@ -143,8 +143,18 @@ json run() {
                                   .min(2).max(10000).byDefault(r.sample_revolutions)},
        {"seed", integer("Seed of the initial placement.").min(0).max(4294967295.0).byDefault(r.seed)},
        {"threads", integer("OpenMP threads of the step.").min(1).max(256).byDefault(r.threads)},
-       {"impact_speed", choice("The speed E_W counts: \"normal\" (the default: the normal relative speed at impact) or \"full\".",
-                               {"normal", "full"}, "normal")},
+       {"impact_speed", choice("The speed E_W counts: \"normal\" (the default: the normal relative speed at impact), \"full\" "
+                               "(the full relative speed at every onset) or \"full_once\" (the full speed, once per collision).",
+                               {"normal", "full", "full_once"}, "normal")},
+       {"collision_hold_time", {{"description", "\"full_once\": a re-contact of the same pair, or ball and surface, within this time "
+                                               "of their parting continues the collision [s]; \"auto\": the contact duration."},
+                                {"default", "auto"},
+                                {"oneOf", {number("Hold time [s].").min(0).max(0.1), choice("The contact duration.", {"auto"})}}}},
+       {"collision_min_normal_speed", {{"description", "\"full_once\": an onset at a normal approach speed below this is not a "
+                                                      "new collision [m/s]; \"auto\": g times the hold time."},
+                                       {"default", "auto"},
+                                       {"oneOf", {number("Threshold speed [m/s].").min(0).max(10),
+                                                  choice("g times the hold time.", {"auto"})}}}},
        {"neighbour_skin", number("Neighbour-list skin [m], at most the ball radius; 0: 0.4 x the ball radius.").min(0)
                               .byDefault(r.neighbour_skin)},
        {"target_relative_error", number("Pick the cheapest fidelity of the convergence table (run.convergence) whose measured "

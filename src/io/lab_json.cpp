@@ -71,7 +71,9 @@ json lab_scene_json(const LabMill& lab, const mill::MillScene& base, double d, d
   s["balls"]["fill"] = fill;
   s["powder"] = {{"mass", powder}};
   json run = plan ? lab.plan_run : lab.run;
-  run["impact_speed"] = base.run.impact_speed == mill::ImpactSpeed::full ? "full" : "normal";
+  run["impact_speed"] = mill::impact_speed_name(base.run.impact_speed);
+  for (const char* key : {"collision_hold_time", "collision_min_normal_speed"})
+    if (s["run"].contains(key) && !run.contains(key)) run[key] = s["run"][key];
   if (!run.contains("time_step")) run["time_step"] = "auto";
   if (!run.contains("law_precision")) run["law_precision"] = dem::law_precision_name(base.run.law_precision);
   s["run"] = run;

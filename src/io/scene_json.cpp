@@ -182,7 +182,7 @@ dem::LawPrecision read_law_precision(const JsonNode& n) {
 void read_run(const JsonNode& r, MillScene& s) {
   r.expect_object({"time_step", "settle_time", "warmup_revolutions", "sample_revolutions", "seed", "threads",
                    "impact_speed", "neighbour_skin", "target_relative_error", "convergence", "periodic_slice", "end_correction",
-                   "law_precision"});
+                   "law_precision", "collision_hold_time", "collision_min_normal_speed"});
   if (r.has("convergence") && !r.has("target_relative_error"))
     r.at("convergence").fail("run.convergence only together with run.target_relative_error");
   auto& run = s.run;
@@ -202,8 +202,23 @@ void read_run(const JsonNode& r, MillScene& s) {
   run.seed = static_cast<std::uint32_t>(integer_or(r, "seed", run.seed, "a seed from 0 to 4294967295",
                                                    [](long v) { return v >= 0 && v <= 4294967295L; }));
   run.threads = static_cast<int>(integer_or(r, "threads", run.threads, "a thread count from 1 to 256", [](long v) { return v >= 1 && v <= 256; }));
-  if (const auto i = r.find("impact_speed"))
-    run.impact_speed = i->string({"full", "normal"}) == "full" ? mill::ImpactSpeed::full : mill::ImpactSpeed::normal;
+  if (const auto i = r.find("impact_speed")) {
+    const std::string speed = i->string({"full", "normal", "full_once"});
+    run.impact_speed = speed == "full" ? mill::ImpactSpeed::full : speed == "full_once" ? mill::ImpactSpeed::full_once : mill::ImpactSpeed::normal;
+  }
+  // "auto" (the default): derived from the contact duration (mill/stability.h, collision_times).
+  const auto auto_or = [&r](const char* key, double fallback, const std::string& expected, double most) {
+    const auto k = r.find(key);
+    if (!k) return fallback;
+    if (k->is_string()) {
+      k->string({"auto"});
+      return -1.0;
+    }
+    return k->number(expected + ", or \"auto\"", [most](double v) { return v >= 0 && v <= most; });
+  };
+  run.collision_hold_time = auto_or("collision_hold_time", run.collision_hold_time, "a hold time in s, >= 0 and <= 0.1", 0.1);
+  run.collision_min_normal_speed =
+      auto_or("collision_min_normal_speed", run.collision_min_normal_speed, "a normal approach speed in m/s, >= 0 and <= 10", 10.0);
   if (const auto lp = r.find("law_precision")) run.law_precision = read_law_precision(*lp);
   const double radius = 0.5 * s.balls.diameter;
   run.neighbour_skin = number_or(r, "neighbour_skin", run.neighbour_skin, "a skin in m, >= 0 and <= the ball radius",
@@ -312,11 +327,14 @@ nlohmann::json scene_to_json(const MillScene& s) {
       {"run", {{"time_step", s.run.time_step}, {"settle_time", s.run.settle_time},
                {"warmup_revolutions", s.run.warmup_revolutions}, {"sample_revolutions", s.run.sample_revolutions},
                {"seed", s.run.seed}, {"threads", s.run.threads},
-               {"impact_speed", s.run.impact_speed == mill::ImpactSpeed::full ? "full" : "normal"},
+               {"impact_speed", mill::impact_speed_name(s.run.impact_speed)},
                {"law_precision", dem::law_precision_name(s.run.law_precision)},
                {"neighbour_skin", s.run.neighbour_skin}}}};
   if (s.run.periodic_slice > 0) out["run"]["periodic_slice"] = s.run.periodic_slice;
   if (s.run.end_correction) out["run"]["end_correction"] = true;
+  // Only when set: the derived defaults leave the scene (and its hash) as it was before they existed.
+  if (s.run.collision_hold_time >= 0) out["run"]["collision_hold_time"] = s.run.collision_hold_time;
+  if (s.run.collision_min_normal_speed >= 0) out["run"]["collision_min_normal_speed"] = s.run.collision_min_normal_speed;
   if (!s.snapshot_times.empty()) out["output"] = {{"snapshot_times", s.snapshot_times}};
   return out;
 }

@@ -62,6 +62,10 @@ json summary_json(const mill::MillScene& scene, const mill::MillResult& r) {
   json batches = json::array();
   for (const auto& b : r.batches)
     batches.push_back({{"duration", b.duration}, {"specific_impact_energy", b.specific_impact_energy},
+                       {"specific_impact_energy_normal", b.specific_impact_energy_normal},
+                       {"specific_impact_energy_full", b.specific_impact_energy_full},
+                       {"specific_impact_energy_full_once", b.specific_impact_energy_full_once},
+                       {"specific_dissipation_normal", b.specific_dissipation_normal},
                        {"power", b.power}, {"swing_power", b.swing_power}, {"collisions", b.collisions},
                        {"energy_balance_relative_error", b.energy.relative_error()}});
   json stability = stability_json(scene, mill::analyse_stability(scene));
@@ -74,23 +78,33 @@ json summary_json(const mill::MillScene& scene, const mill::MillResult& r) {
                                                {"residual", e.residual()},
                                                {"relative_error", e.relative_error()}}}};
   const double stepping = r.stage_times.total() > 0 ? r.stage_times.total() : 1.0;
+  const mill::CollisionTimes rule = mill::collision_times(scene);
   json out = {
       {"units", {{"specific_impact_energy", "J/(kg s)"}, {"power", "W"}, {"energy", "J"}, {"time", "s"},
-                 {"collision_rate", "1/s"}}},
+                 {"collision_rate", "1/s"}, {"speed", "m/s"}}},
       {"specific_impact_energy", r.specific_impact_energy.mean},
       {"specific_impact_energy_stderr", r.specific_impact_energy.stderr_},
-      {"impact_speed", scene.run.impact_speed == mill::ImpactSpeed::full ? "full" : "normal"},
+      {"impact_speed", mill::impact_speed_name(scene.run.impact_speed)},
       {"specific_impact_energy_normal", r.specific_impact_energy_normal.mean},
       {"specific_impact_energy_normal_stderr", r.specific_impact_energy_normal.stderr_},
       {"specific_impact_energy_full", r.specific_impact_energy_full.mean},
       {"specific_impact_energy_full_stderr", r.specific_impact_energy_full.stderr_},
+      {"specific_impact_energy_full_once", r.specific_impact_energy_full_once.mean},
+      {"specific_impact_energy_full_once_stderr", r.specific_impact_energy_full_once.stderr_},
+      {"collision_rule", {{"hold_time", rule.hold_time}, {"hold_steps", mill::collision_rule(scene).hold_steps},
+                          {"min_normal_speed", rule.min_normal_speed}, {"contact_duration", rule.contact_duration},
+                          {"typical_impact_speed", rule.typical_impact_speed},
+                          {"collisions_counted", t.total_collisions_once()}}},
+      {"specific_dissipation_normal", r.specific_dissipation_normal.mean},
+      {"specific_dissipation_normal_stderr", r.specific_dissipation_normal.stderr_},
       {"impact_energy_total", r.impact_energy},
       {"collisions", per_kind([&](int k) { return t.collisions[k]; })},
       {"collisions_total", t.total_collisions()},
       {"collision_rate", collision_rate_json(t, T)},
       {"collision_rate_total", static_cast<double>(t.total_collisions()) / T},
       {"impact_energy_by_kind", per_kind([&](int k) {
-         return scene.run.impact_speed == mill::ImpactSpeed::full ? t.energy_full[k] : t.energy_normal[k];
+         const auto s = scene.run.impact_speed;
+         return s == mill::ImpactSpeed::full ? t.energy_full[k] : s == mill::ImpactSpeed::full_once ? t.energy_once[k] : t.energy_normal[k];
        })},
       {"collision_energy_spectrum", spectrum},
       {"power", r.power.mean},

@@ -89,9 +89,9 @@ void check_energy(const Engine& engine, const EnergyBalance& b, MillResult& resu
 // MillResult as bytes, for a checkpoint (the finished batches of a run in progress; the first
 // slice's result while the second runs).
 void save_result(dem::StateWriter& w, const MillResult& r) {
-  static_assert(sizeof(MillResult) == 1264, "a field added to MillResult: save and load it here");
+  static_assert(sizeof(MillResult) == 1344, "a field added to MillResult: save and load it here");
   for (const Estimate* e : {&r.specific_impact_energy, &r.specific_impact_energy_normal, &r.specific_impact_energy_full,
-                            &r.power, &r.swing_power})
+                            &r.specific_impact_energy_full_once, &r.specific_dissipation_normal, &r.power, &r.swing_power})
     w.value(*e);
   w.value(r.impact_energy);
   w.value(r.totals);
@@ -115,7 +115,7 @@ void save_result(dem::StateWriter& w, const MillResult& r) {
 MillResult load_result(dem::StateReader& in) {
   MillResult r;
   for (Estimate* e : {&r.specific_impact_energy, &r.specific_impact_energy_normal, &r.specific_impact_energy_full,
-                      &r.power, &r.swing_power})
+                      &r.specific_impact_energy_full_once, &r.specific_dissipation_normal, &r.power, &r.swing_power})
     *e = in.value<Estimate>();
   r.impact_energy = in.value<double>();
   r.totals = in.value<ImpactTotals>();
@@ -177,10 +177,12 @@ struct Progress {
   }
 };
 
-// What a run's saved state starts with: the kind of step it was made by.
+// What a run's saved state starts with: the kind of step it was made by. "mill run 2": the
+// contact histories hold the partings (impact_sink.h); a state without them is refused.
+constexpr const char* saved_run_kind = "mill run 2";
 template <class Law, bool HasFins, bool HasRocking>
 void save_kind(dem::StateWriter& w) {
-  w.text("mill run");
+  w.text(saved_run_kind);
   w.value(std::is_base_of_v<dem::HertzMindlin, Law>);
   w.value(sizeof(typename Law::real));
   w.value(HasFins);
@@ -188,7 +190,10 @@ void save_kind(dem::StateWriter& w) {
 }
 template <class Law, bool HasFins, bool HasRocking>
 void expect_kind(dem::StateReader& r) {
-  if (r.text() != "mill run") throw dem::StateMismatch("saved state of something other than a mill run");
+  const std::string kind = r.text();
+  if (kind == "mill run")
+    throw dem::StateMismatch("saved state of an older millopt (its contact histories lack the partings that E_W \"full_once\" needs)");
+  if (kind != saved_run_kind) throw dem::StateMismatch("saved state of something other than a mill run");
   r.expect(std::is_base_of_v<dem::HertzMindlin, Law>, "contact law");
   r.expect(sizeof(typename Law::real), "contact law precision");
   r.expect(HasFins, "fins");
@@ -213,12 +218,14 @@ MillResult run_specialised(const MillScene& scene, const SnapshotSink& snapshots
   PotMotion resting(spin, rocking, INFINITY);
   PotWalls<HasFins, HasRocking> walls(scene.pot, resting, ball_wall, p.size(), run.threads,
                                       screen_reach_radii * 0.5 * scene.balls.diameter);
-  ImpactLedger ledger(run.threads, run.impact_speed);
+  const CollisionRule rule = collision_rule(scene);
+  ImpactLedger ledger(run.threads, run.impact_speed, rule);
   dem::EngineSettings es;
   es.time_step = dt;
   es.gravity = Vec3(0, -standard_gravity, 0);
   es.skin = run.neighbour_skin;
   es.threads = run.threads;
+  es.parting_memory = rule.hold_steps;
   if (scene.pot.periodic) {
     es.periodic_z = scene.pot.length;
     es.periodic_z_lower = -0.5 * scene.pot.length;
@@ -321,6 +328,7 @@ MillResult run_specialised(const MillScene& scene, const SnapshotSink& snapshots
     ledger.take();
     walls.take_power();
     engine.take_dissipation();
+    engine.take_normal_dissipation();
     g.energy_before = mechanical_energy(p);
     result.presample_wall_time = omp_get_wtime() - t_start;
     g.stage = Stage::sampling;
@@ -336,11 +344,14 @@ MillResult run_specialised(const MillScene& scene, const SnapshotSink& snapshots
     result.totals.add(t);
     const double per = 1.0 / (scene.powder_mass * duration);  // paper Eq. 10 per unit time
     const double e_normal = t.total_energy(ImpactSpeed::normal) * per, e_full = t.total_energy(ImpactSpeed::full) * per;
+    const double e_once = t.total_energy(ImpactSpeed::full_once) * per;
+    const double d_normal = (power.dissipated_normal + engine.take_normal_dissipation()) * per;
     const double energy_after = mechanical_energy(p);
     const EnergyBalance balance{(power.tumbling + power.swing) * dt, power.dissipated + engine.take_dissipation(),
                                 energy_after - g.energy_before, 0.01 * energy_scale};
     g.energy_before = energy_after;
-    result.batches.push_back({duration, run.impact_speed == ImpactSpeed::normal ? e_normal : e_full, e_normal, e_full,
+    const double e_chosen = run.impact_speed == ImpactSpeed::normal ? e_normal : run.impact_speed == ImpactSpeed::full ? e_full : e_once;
+    result.batches.push_back({duration, e_chosen, e_normal, e_full, e_once, d_normal,
                               power.tumbling / static_cast<double>(batch_steps),
                               power.swing / static_cast<double>(batch_steps), t.total_collisions(), balance, batch_wall});
     result.energy_balance.add(balance);
@@ -360,6 +371,8 @@ MillResult run_specialised(const MillScene& scene, const SnapshotSink& snapshots
   result.swing_power = batch_mean(result.batches, &BatchRecord::swing_power);
   result.specific_impact_energy_normal = batch_mean(result.batches, &BatchRecord::specific_impact_energy_normal);
   result.specific_impact_energy_full = batch_mean(result.batches, &BatchRecord::specific_impact_energy_full);
+  result.specific_impact_energy_full_once = batch_mean(result.batches, &BatchRecord::specific_impact_energy_full_once);
+  result.specific_dissipation_normal = batch_mean(result.batches, &BatchRecord::specific_dissipation_normal);
   result.impact_energy = result.totals.total_energy(run.impact_speed);
   result.steps = engine.step_count();
   result.particle_steps_per_second =

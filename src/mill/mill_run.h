@@ -59,6 +59,8 @@ struct BatchRecord {
   double specific_impact_energy;  // [J/(kg s)], with the scene's impact speed
   double specific_impact_energy_normal;
   double specific_impact_energy_full;
+  double specific_impact_energy_full_once;
+  double specific_dissipation_normal;  // [J/(kg s)] normal losses of all contacts per powder mass
   double power;                   // tumbling drive [W]
   double swing_power;             // rocking drive [W]
   long collisions;
@@ -81,6 +83,10 @@ struct MillResult {
   Estimate specific_impact_energy;         // [J/(kg s)] with the scene's impact speed
   Estimate specific_impact_energy_normal;  // with the normal speed
   Estimate specific_impact_energy_full;    // with the full relative speed
+  Estimate specific_impact_energy_full_once;  // with the full speed, once per collision
+  // The normal dashpots' and clamps' losses of all contacts per powder mass and second
+  // [J/(kg s)], as EDEM and Rocky report the energy of collisions.
+  Estimate specific_dissipation_normal;
   double impact_energy = 0.0;              // sum of 1/2 m v^2 over the window [J]
   ImpactTotals totals;                     // collisions and spectrum over the window
   Estimate power;                          // tumbling drive power [W]

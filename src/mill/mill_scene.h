@@ -39,6 +39,11 @@ struct RunSettings {
   // speed, the re-contacts of balls sliding along a wall or a fin ("chatter") count their sliding
   // speed as impact speed and dominate E_W (docs/physics.md, "E_W: which speed Eq. 10 counts").
   ImpactSpeed impact_speed = ImpactSpeed::normal;
+  // "full_once"'s rule (stability.h, collision_times): a re-contact within the hold time of a
+  // parting, or an onset at a normal approach speed below the threshold, is not a new collision.
+  // < 0: derived from the scene's contact duration.
+  double collision_hold_time = -1.0;         // [s]
+  double collision_min_normal_speed = -1.0;  // [m/s]
   // The contact law's arithmetic; the state and every sum stay double (contact_law.h).
   dem::LawPrecision law_precision = dem::LawPrecision::double_precision;
   double neighbour_skin = 0.0;      // [m]; 0 = 0.4 x ball radius

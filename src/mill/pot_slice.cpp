@@ -44,6 +44,8 @@ MillResult whole_pot_from_slices(const MillResult& periodic, const MillResult& c
     x.specific_impact_energy = g * x.specific_impact_energy + f * c.specific_impact_energy;
     x.specific_impact_energy_normal = g * x.specific_impact_energy_normal + f * c.specific_impact_energy_normal;
     x.specific_impact_energy_full = g * x.specific_impact_energy_full + f * c.specific_impact_energy_full;
+    x.specific_impact_energy_full_once = g * x.specific_impact_energy_full_once + f * c.specific_impact_energy_full_once;
+    x.specific_dissipation_normal = g * x.specific_dissipation_normal + f * c.specific_dissipation_normal;
     x.power = g * x.power + f * c.power;
     x.swing_power = g * x.swing_power + f * c.swing_power;
     x.collisions += c.collisions;
@@ -53,6 +55,8 @@ MillResult whole_pot_from_slices(const MillResult& periodic, const MillResult& c
   r.specific_impact_energy = batch_mean(r.batches, &BatchRecord::specific_impact_energy);
   r.specific_impact_energy_normal = batch_mean(r.batches, &BatchRecord::specific_impact_energy_normal);
   r.specific_impact_energy_full = batch_mean(r.batches, &BatchRecord::specific_impact_energy_full);
+  r.specific_impact_energy_full_once = batch_mean(r.batches, &BatchRecord::specific_impact_energy_full_once);
+  r.specific_dissipation_normal = batch_mean(r.batches, &BatchRecord::specific_dissipation_normal);
   r.power = batch_mean(r.batches, &BatchRecord::power);
   r.swing_power = batch_mean(r.batches, &BatchRecord::swing_power);
 

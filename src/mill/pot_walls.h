@@ -41,6 +41,7 @@ struct alignas(64) PowerTally {  // per thread, on its own cache line
   double tumbling = 0.0;  // sum over steps of F . v_wall [W steps]
   double swing = 0.0;
   double dissipated = 0.0;  // by ball-wall and ball-fin contacts [J]
+  double dissipated_normal = 0.0;  // its normal part [J]
 };
 
 // The screen's reach for a charge of balls of radius r: screen_reach_radii x r (bench/mill_bench).
@@ -62,6 +63,7 @@ class PotWalls {
   }
 
   void begin_force_evaluation(double time, const dem::BallTravel& travel) {
+    history_.now = travel.step;
     pose_ = motion_.template pose<HasRocking>(time);
     const double balls = travel.reset ? INFINITY : travel.since_reset - screened_travel_;
     const double walls = wall_speed_bound() * std::abs(time - screened_time_);
@@ -111,6 +113,7 @@ class PotWalls {
       sum.tumbling += t.tumbling;
       sum.swing += t.swing;
       sum.dissipated += t.dissipated;
+      sum.dissipated_normal += t.dissipated_normal;
       t = PowerTally{};
     }
     return sum;
@@ -246,9 +249,10 @@ class PotWalls {
   void flush(dem::SurfaceBatch& batch, dem::Particles& p, double dt, int thread, Sink& sink) {
     PowerTally& power = power_[thread];
     const Vec3 spin = pose_.spin_rate * pose_.axis, swing = pose_.swing_rate * Vec3::UnitX();
-    batch.flush<Law>(params_, dt, p, history_, thread, sink, [&](const Vec3& f, const Vec3& point, double loss) {
+    batch.flush<Law>(params_, dt, p, history_, thread, sink, [&](const Vec3& f, const Vec3& point, double loss, double normal) {
       power.tumbling += f.dot(spin.cross(point));
       power.dissipated += loss;
+      power.dissipated_normal += normal;
       if constexpr (HasRocking) power.swing += f.dot(swing.cross(point));
     });
   }

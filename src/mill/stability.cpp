@@ -88,4 +88,26 @@ void resolve_auto_time_step(MillScene& s) {
   if (s.run.time_step_auto) s.run.time_step = analyse_stability(s).auto_time_step * s.run.time_step_factor;
 }
 
+CollisionTimes collision_times(const MillScene& s) {
+  CollisionTimes c;
+  const double radius = 0.5 * s.balls.diameter;
+  const double m = std::numbers::pi / 6.0 * std::pow(s.balls.diameter, 3) * s.balls.density;
+  const double shell = rpm_to_rad_per_s(s.speed_rpm) * s.pot.radius();
+  // A pot at rest (a test, a settling study): the free fall across it instead.
+  c.typical_impact_speed = shell > 0 ? shell : std::sqrt(2.0 * standard_gravity * s.pot.diameter);
+  const auto bb = dem::make_contact_params(s.balls.material, s.balls.material, s.balls.friction, s.damping_ratio);
+  const auto bw = dem::make_contact_params(s.balls.material, s.wall.material, s.wall.friction, s.damping_ratio);
+  const double v = c.typical_impact_speed;
+  c.contact_duration = std::max(timescale(bb, s.law, 0.5 * m, 0.5 * radius, v, radius, spin_sharing_ball_contacts).contact_duration,
+                                timescale(bw, s.law, m, radius, v, radius, spin_sharing_wall_contacts).contact_duration);
+  c.hold_time = s.run.collision_hold_time >= 0 ? s.run.collision_hold_time : c.contact_duration;
+  c.min_normal_speed = s.run.collision_min_normal_speed >= 0 ? s.run.collision_min_normal_speed : standard_gravity * c.hold_time;
+  return c;
+}
+
+CollisionRule collision_rule(const MillScene& s) {
+  const CollisionTimes c = collision_times(s);
+  return {std::lround(c.hold_time / s.run.time_step), c.min_normal_speed};
+}
+
 }  // namespace millopt::mill

@@ -93,4 +93,19 @@ StabilityReport analyse_stability(const MillScene& scene);
 // run.time_step_factor. Leaves an explicit step alone.
 void resolve_auto_time_step(MillScene& scene);
 
+// The collision rule of "full_once" (impact_ledger.h), derived per scene (docs/physics.md, "E_W:
+// which speed Eq. 10 counts"): the hold time is the longer of the ball-ball and ball-wall
+// contact durations at a typical impact speed (the shell speed; the linear law's duration does
+// not depend on it), the threshold the normal speed gravity gives in the hold time. Explicit
+// run.collision_hold_time and run.collision_min_normal_speed (>= 0) replace them.
+struct CollisionTimes {
+  double typical_impact_speed = 0;  // [m/s]
+  double contact_duration = 0;      // [s], the longer of the two at that speed
+  double hold_time = 0;             // [s]
+  double min_normal_speed = 0;      // [m/s]
+};
+CollisionTimes collision_times(const MillScene& scene);
+// The same in steps of run.time_step.
+CollisionRule collision_rule(const MillScene& scene);
+
 }  // namespace millopt::mill

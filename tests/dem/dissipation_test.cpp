@@ -1,6 +1,7 @@
 // The contacts' own tally of the energy they dissipate (dashpots, slider, no-tension clamp),
 // which the mill's energy balance uses, against the kinetic energy the balls actually lose in
-// isolated impacts: head-on and oblique with friction, ball-ball and ball-wall, both laws.
+// isolated impacts: head-on and oblique with friction, ball-ball and ball-wall, both laws. Its
+// normal part (the dissipation EDEM and Rocky report) against the restitution the law gives.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -24,6 +25,7 @@ double kinetic_energy(const Particles& p) {
 struct Loss {
   double kinetic = 0;  // kinetic energy lost, measured from the velocities [J]
   double tallied = 0;  // the contacts' dissipation tally [J]
+  double normal = 0;   // its normal part [J]
 };
 
 // One impact at 1 m/s, at angle `angle` from the normal, run until the balls have separated.
@@ -51,7 +53,8 @@ Loss impact_loss(const ContactParams& c, double dt, bool wall, double angle) {
   Engine<Law, PlaneWalls, NullImpactSink> engine(s, c, p, boundary, sink);
   const double before = kinetic_energy(p);
   engine.run(static_cast<long>(4 * gap / dt) + static_cast<long>(2e-3 / dt));  // the contact lasts < 0.2 ms
-  return {before - kinetic_energy(p), engine.take_dissipation() + boundary.take_dissipation()};
+  return {before - kinetic_energy(p), engine.take_dissipation() + boundary.take_dissipation(),
+          engine.take_normal_dissipation() + boundary.take_normal_dissipation()};
 }
 
 struct Case {
@@ -77,6 +80,27 @@ TEST_P(Dissipation, TallyMatchesTheKineticEnergyLost) {
     // Measured: within 1.5 % at 4 us, 0.1 % at 1 us, 6e-5 at 0.25 us (second order).
     const double tolerance = dt > 2e-6 ? 0.02 : dt > 5e-7 ? 2e-3 : 2e-4;
     EXPECT_NEAR(l.tallied / l.kinetic, 1.0, tolerance) << "dt " << dt;
+  }
+}
+
+// One collision's normal losses are (1 - e^2) 1/2 m* v_n^2, e the restitution the law gives
+// (restitution.h), m* the reduced mass (the ball's against a wall), v_n the normal approach speed:
+// friction and the tangential spring take their share on top and leave the normal part alone.
+TEST_P(Dissipation, NormalPartIsWhatTheRestitutionTakes) {
+  const Case k = GetParam();
+  if (k.single) GTEST_SKIP() << "the double law's figures; single precision is compared to them above";
+  const double zeta = 0.5;
+  const ContactParams c = make_contact_params(table1_material(), table1_material(), 0.4, zeta);
+  const double e = k.hertz ? hertz_restitution(zeta) : linear_restitution(zeta);
+  const double m = 4.0 / 3 * M_PI * std::pow(ball_radius, 3) * table1_density, m_eff = k.wall ? m : 0.5 * m;
+  const double vn = std::cos(k.angle);  // of the 1 m/s impact
+  const double want = (1 - e * e) * 0.5 * m_eff * vn * vn;
+  for (double dt : {1e-6, 1e-7}) {
+    const Loss l = k.hertz ? impact_loss<HertzMindlin>(c, dt, k.wall, k.angle) : impact_loss<LinearVoigt>(c, dt, k.wall, k.angle);
+    // The onset's phase within a step is a first-order error: about dt / t_c of the loss.
+    const double tolerance = dt > 5e-7 ? 0.02 : 2e-3;
+    EXPECT_NEAR(l.normal / want, 1.0, tolerance) << "dt " << dt;
+    if (k.angle > 0) EXPECT_GT(l.tallied - l.normal, 0.01 * l.tallied) << "friction's share is not the normal part";
   }
 }
 

@@ -26,7 +26,7 @@ struct ImpactResult {
 struct CountingSink {
   int count = 0;
   double last_normal_speed = 0, last_speed = 0, last_mass = 0;
-  void on_impact(int, ContactKind, double m, double vn, double v) {
+  void on_impact(int, ContactKind, double m, double vn, double v, std::uint32_t) {
     ++count;
     last_mass = m;
     last_normal_speed = vn;

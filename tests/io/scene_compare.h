@@ -70,6 +70,8 @@ inline std::string scene_differences(const mill::MillScene& a, const mill::MillS
   same("run.seed", r.seed, s.seed);
   same("run.threads", r.threads, s.threads);
   same("run.impact_speed", static_cast<int>(r.impact_speed), static_cast<int>(s.impact_speed));
+  same("run.collision_hold_time", r.collision_hold_time, s.collision_hold_time);
+  same("run.collision_min_normal_speed", r.collision_min_normal_speed, s.collision_min_normal_speed);
   same("run.law_precision", static_cast<int>(r.law_precision), static_cast<int>(s.law_precision));
   same("run.neighbour_skin", r.neighbour_skin, s.neighbour_skin);
   same("run.periodic_slice", r.periodic_slice, s.periodic_slice);

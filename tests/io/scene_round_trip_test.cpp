@@ -103,7 +103,9 @@ TEST(SceneRoundTrip, FieldsAwayFromTheirDefaultsReadBack) {
   s.run.sample_revolutions = 5;
   s.run.seed = 77;
   s.run.threads = 3;
-  s.run.impact_speed = mill::ImpactSpeed::full;
+  s.run.impact_speed = mill::ImpactSpeed::full_once;
+  s.run.collision_hold_time = 3e-5;
+  s.run.collision_min_normal_speed = 2e-4;
   s.run.law_precision = dem::LawPrecision::single_precision;
   s.run.neighbour_skin = 0.3 * 0.5 * s.balls.diameter;
   s.snapshot_times = {0.5, 1.25};
@@ -144,6 +146,8 @@ TEST(SceneRoundTrip, TheComparisonSeesEveryFieldItNames) {
       {"run.time_step", [](mill::MillScene& s) { s.run.time_step *= 0.5; }},
       {"run.seed", [](mill::MillScene& s) { ++s.run.seed; }},
       {"run.impact_speed", [](mill::MillScene& s) { s.run.impact_speed = mill::ImpactSpeed::full; }},
+      {"run.collision_hold_time", [](mill::MillScene& s) { s.run.collision_hold_time = 2e-5; }},
+      {"run.collision_min_normal_speed", [](mill::MillScene& s) { s.run.collision_min_normal_speed = 1e-3; }},
       {"output.snapshot_times", [](mill::MillScene& s) { s.snapshot_times.push_back(0.5); }},
   };
   for (const auto& [field, change] : changes) {

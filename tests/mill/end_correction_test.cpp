@@ -19,7 +19,7 @@ MillResult part(double scale, std::initializer_list<double> e_w, std::initialize
   r.slice_scale = scale;
   r.simulated_balls = 100;
   auto p = power.begin();
-  for (double e : e_w) r.batches.push_back({1.0, e, e, e, *p++, 0.0, 10, {}, 1.0});
+  for (double e : e_w) r.batches.push_back({1.0, e, e, e, e, e, *p++, 0.0, 10, {}, 1.0});
   r.specific_impact_energy = batch_mean(r.batches, &BatchRecord::specific_impact_energy);
   r.power = batch_mean(r.batches, &BatchRecord::power);
   r.steps = 1000;

@@ -105,7 +105,7 @@ TEST(PotWalls, ShellContactsAreThoseOfTheContactGeometryInAnyPose) {
       batch.add(i, w, ref, pose.angular_velocity.cross(w.point), history, i * history.slots_per_ball,
                 dem::ContactKind::ball_wall);
       batch.flush<dem::HertzMindlin>(c, dt, ref, history, 0, ref_ledger,
-                                     [&](const Vec3& f, const Vec3& at, double) { ref_power += f.dot(spin.cross(at)); });
+                                     [&](const Vec3& f, const Vec3& at, double, double) { ref_power += f.dot(spin.cross(at)); });
     }
   }
   ASSERT_GT(touching, 100);
@@ -286,7 +286,7 @@ TEST(PotWalls, FinAndEndPlateContactsOfMovingBallsInAnyPose) {
                   i * history.slots_per_ball + pc.slot, pc.kind);
         ++contacts;
       }
-      batch.flush<dem::HertzMindlin>(c, dt, ref, history, 0, ref_ledger, [&](const Vec3& f, const Vec3& at, double) {
+      batch.flush<dem::HertzMindlin>(c, dt, ref, history, 0, ref_ledger, [&](const Vec3& f, const Vec3& at, double, double) {
         ref_tumbling += f.dot(spin.cross(at));
         ref_swing += f.dot(swing.cross(at));
       });
