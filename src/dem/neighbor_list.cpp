@@ -79,9 +79,11 @@ void NeighborList::sort_into_cells(Particles& p, std::vector<std::uint32_t>& ord
   for (std::size_t i = 0; i < n; ++i) ++cell_start_[cell_of_[i] + 1];
   for (std::size_t c = 0; c < total; ++c) cell_start_[c + 1] += cell_start_[c];
   order.resize(n);
-  std::vector<std::uint32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
+  std::vector<std::uint32_t>& fill = scratch_;
+  fill.assign(cell_start_.begin(), cell_start_.end() - 1);
   for (std::size_t i = 0; i < n; ++i) order[fill[cell_of_[i]]++] = static_cast<std::uint32_t>(i);
-  std::vector<std::uint32_t> sorted_cell(n);
+  std::vector<std::uint32_t>& sorted_cell = sorted_cell_;
+  sorted_cell.resize(n);
   // The particles on one thread, the caller's per-particle data (a boundary's contact history,
   // about as large) on another.
 #pragma omp parallel sections num_threads(std::min(threads_, 2))
@@ -201,56 +203,64 @@ void NeighborList::split_ranges(std::size_t n) {
   }
 }
 
-void NeighborList::build(Particles& p, const PermuteCallback& on_permute) {
+void NeighborList::build(Particles& p, const PermuteCallback& on_permute, std::uint32_t now, std::uint32_t parting_memory) {
   const std::size_t n = p.size();
-  // The old list, kept (not copied) to carry the springs of touching pairs over.
-  const bool carry = offsets_.size() == n + 1;
-  std::vector<std::uint32_t> old_offsets, old_partner;
-  std::vector<double> old_x, old_y, old_z;
-  std::vector<std::uint8_t> old_touching;
-  old_offsets.swap(offsets_);
-  old_partner.swap(partner);
-  old_x.swap(spring_x);
-  old_y.swap(spring_y);
-  old_z.swap(spring_z);
-  old_touching.swap(touching);
-  std::vector<std::uint32_t> order;
-  sort_into_cells(p, order, on_permute);
+  // Of the old list only the touching pairs' springs and the recent partings outlive it. They are
+  // gathered first, and the new list is then written into the old one's arrays: a rebuild holds
+  // one list and those pairs, not two lists, and once the sizes settle it allocates nothing.
+  // Building a new list beside the old one and then freeing that made the resident set of a real
+  // run 1.15 kB a ball, half of it holes in the heap (bench/README.md, "Resident memory").
+  carried_.clear();
+  if (offsets_.size() == n + 1)
+    for (std::size_t a = 0; a < n; ++a)
+      for (std::uint32_t q = offsets_[a]; q < offsets_[a + 1]; ++q) {
+        const bool recent = parted[q] != 0 && now - parted[q] <= parting_memory;
+        if (touching[q] || recent)
+          carried_.push_back({static_cast<std::uint32_t>(a), partner[q], recent ? parted[q] : 0u, touching[q],
+                              spring_x[q], spring_y[q], spring_z[q]});
+      }
+  sort_into_cells(p, order_, on_permute);
   list_pairs(p);
   const std::size_t pairs = partner.size();
   spring_x.assign(pairs, 0.0);
   spring_y.assign(pairs, 0.0);
   spring_z.assign(pairs, 0.0);
   touching.assign(pairs, 0);
-  if (carry) {
-    std::vector<std::uint32_t> new_index(n);
+  parted.assign(pairs, 0);
+  if (!carried_.empty()) {
+    std::vector<std::uint32_t>& new_index = scratch_;
+    new_index.resize(n);
+    const std::vector<std::uint32_t>& order = order_;
+    const std::size_t count = carried_.size();
 #pragma omp parallel num_threads(threads_)
     {
 #pragma omp for schedule(static)
       for (std::size_t k = 0; k < n; ++k) new_index[order[k]] = static_cast<std::uint32_t>(k);
       // Each old pair maps to its own new pair: the writes never meet.
 #pragma omp for schedule(static)
-      for (std::size_t old_a = 0; old_a < n; ++old_a)
-        for (std::uint32_t q = old_offsets[old_a]; q < old_offsets[old_a + 1]; ++q) {
-          if (!old_touching[q]) continue;
-          std::uint32_t a = new_index[old_a], b = new_index[old_partner[q]];
-          const double sign = a < b ? 1.0 : -1.0;  // the spring belongs to the lower index's side
-          if (a > b) std::swap(a, b);
-          std::uint32_t k = offsets_[a];
-          while (k < offsets_[a + 1] && partner[k] != b) ++k;
-          // Not listed: the pair moved apart by more than the skin since it last touched, so the
-          // contact has ended and its spring is forgotten, exactly as the pair loop would have done.
-          if (k == offsets_[a + 1]) continue;
-          spring_x[k] = sign * old_x[q];
-          spring_y[k] = sign * old_y[q];
-          spring_z[k] = sign * old_z[q];
-          touching[k] = 1;
-        }
+      for (std::size_t c = 0; c < count; ++c) {
+        const Carried& old = carried_[c];
+        std::uint32_t a = new_index[old.a], b = new_index[old.b];
+        const double sign = a < b ? 1.0 : -1.0;  // the spring belongs to the lower index's side
+        if (a > b) std::swap(a, b);
+        std::uint32_t k = offsets_[a];
+        while (k < offsets_[a + 1] && partner[k] != b) ++k;
+        // Not listed: the pair moved apart by more than the skin since it last touched, so the
+        // contact has ended and its spring is forgotten, exactly as the pair loop would have done;
+        // its parting too (a fraction of a millimetre within a hold time is far beyond any
+        // re-contact's speed: mill/impact_ledger.h).
+        if (k == offsets_[a + 1]) continue;
+        spring_x[k] = sign * old.x;
+        spring_y[k] = sign * old.y;
+        spring_z[k] = sign * old.z;
+        touching[k] = old.touching;
+        parted[k] = old.parted;
+      }
     }
   }
-  ref_x_ = p.x;
-  ref_y_ = p.y;
-  ref_z_ = p.z;
+  ref_x_.assign(p.x.begin(), p.x.end());
+  ref_y_.assign(p.y.begin(), p.y.end());
+  ref_z_.assign(p.z.begin(), p.z.end());
   split_ranges(n);
   ++builds_;
 }
@@ -264,6 +274,7 @@ void NeighborList::save(StateWriter& w) const {
   for (const auto* a : {&owner, &partner, &offsets_}) w.array(*a);
   for (const auto* a : {&spring_x, &spring_y, &spring_z, &shift_z, &ref_x_, &ref_y_, &ref_z_}) w.array(*a);
   w.array(touching);
+  w.array(parted);
   w.array(range_);
   w.array(touch_end_);
 }
@@ -277,11 +288,12 @@ void NeighborList::load(StateReader& r) {
   for (auto* a : {&owner, &partner, &offsets_}) r.array(*a);
   for (auto* a : {&spring_x, &spring_y, &spring_z, &shift_z, &ref_x_, &ref_y_, &ref_z_}) r.array(*a);
   r.array(touching);
+  r.array(parted);
   r.array(range_);
   r.array(touch_end_);
   const std::size_t pairs = partner.size();
   if (owner.size() != pairs || spring_x.size() != pairs || spring_y.size() != pairs || spring_z.size() != pairs ||
-      touching.size() != pairs || (period_ > 0.0 && shift_z.size() != pairs) || offsets_.empty() ||
+      touching.size() != pairs || parted.size() != pairs || (period_ > 0.0 && shift_z.size() != pairs) || offsets_.empty() ||
       offsets_.back() != pairs || ref_x_.size() + 1 != offsets_.size() || range_.size() != static_cast<std::size_t>(threads_) + 1 ||
       touch_end_.size() != static_cast<std::size_t>(threads_))
     throw StateMismatch("saved neighbour list of inconsistent sizes");

@@ -7,8 +7,10 @@
 // approach by at most `skin`, so no pair that comes into contact can be missing from the list.
 //
 // The tangential spring of each pair lives in flat arrays aligned with the list (LAMMPS' layout),
-// with a `touching` flag whose 0 -> 1 transition is the onset of a collision. A rebuild carries
-// the springs of touching pairs over to the new list and order.
+// with a `touching` flag whose 0 -> 1 transition is the onset of a collision, and the stamp of the
+// step at which the pair last came apart (impact_sink.h), so that a re-contact can be told from a
+// new collision. A rebuild carries the springs of touching pairs and the stamps of parted ones
+// over to the new list and order.
 //
 // Optionally the z axis is periodic (a slice of a long tumbling pot): each build wraps the
 // positions into [z0, z0 + period), the grid wraps along z, and each pair stores the image shift
@@ -45,8 +47,12 @@ class NeighborList {
   // Sorts `p` into cell order, calls `on_permute(order)` so that per-particle data outside
   // Particles follows (new index k holds old particle order[k]), and rebuilds the list.
   using PermuteCallback = std::function<void(const std::vector<std::uint32_t>&)>;
-  // Runs beside the particles' own permutation, on another thread.
-  void build(Particles& p, const PermuteCallback& on_permute);
+  // Runs beside the particles' own permutation, on another thread. `now` is the step's stamp
+  // (impact_sink.h): partings more than `parting_memory` steps before it are not carried over
+  // (nobody asks for them: impact_ledger.h's hold), which keeps the carry-over to the pairs that
+  // touch or have just come apart.
+  void build(Particles& p, const PermuteCallback& on_permute, std::uint32_t now = 0,
+             std::uint32_t parting_memory = UINT32_MAX);
 
   // The pairs of particle i: indices [begin(i), end(i)) into partner/spring/touching.
   std::uint32_t begin(std::size_t i) const { return offsets_[i]; }
@@ -70,6 +76,10 @@ class NeighborList {
   std::vector<std::uint32_t> owner, partner;     // i and j of each pair (i < j)
   std::vector<double> spring_x, spring_y, spring_z;  // tangential displacement [m]
   std::vector<std::uint8_t> touching;            // 1 while the pair is in contact
+  // Stamp of the step at which the pair last came apart (0: not since it was listed). A separate
+  // array, not a countdown in `touching`: the pair loop then writes it only when a contact ends,
+  // and reads it only when one starts.
+  std::vector<std::uint32_t> parted;
   std::vector<double> shift_z;                   // periodic z only: image shift of each pair [m]
 
  private:
@@ -98,6 +108,16 @@ class NeighborList {
     std::vector<double> shift;
   };
   std::vector<PairBuffer> buffers_;
+  // Kept between builds so that a rebuild allocates nothing once the sizes settle: the touching
+  // pairs and recent partings of the list before (old indices, spring, stamp), the cell order and
+  // scratch indices.
+  struct Carried {
+    std::uint32_t a, b, parted;
+    std::uint8_t touching;
+    double x, y, z;
+  };
+  std::vector<Carried> carried_;
+  std::vector<std::uint32_t> order_, sorted_cell_, scratch_;
 };
 
 }  // namespace millopt::dem

@@ -1,6 +1,6 @@
 // WallHistory::permute, which follows the neighbour list's reordering of the balls: after it, new
 // ball k must hold exactly what old ball order[k] held, in every slot, and every other slot must
-// be zero (the permutation copies only the balls with contacts).
+// be zero.
 #include <gtest/gtest.h>
 
 #include <algorithm>
