@@ -206,7 +206,7 @@ TEST(DecisionSummary, SaysSoWhenTheAnswerIsAtABoundOfTheStudy) {
   // The answer moved to the corner of fill and N/Nc, still the lowest grinding time.
   records[12].design.fill = 0.45;
   records[12].design.speed_fraction = 0.95;
-  records[12].predicted->objective = records[12].predicted->grinding_time = 0.8 * 3600;
+  records[12].predicted->objective = records[12].predicted->grinding_time = 0.5 * 3600;
   ASSERT_EQ(decide(s, records).recommended.index, 12);
   std::string md = summary_markdown(s, records, resolved);
   EXPECT_NE(md.find("AT A BOUND: the recommended design's fill J 0.45 at the upper end of 0.2-0.45 and N/Nc 0.95 at the "
