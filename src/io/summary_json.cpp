@@ -102,10 +102,7 @@ json summary_json(const mill::MillScene& scene, const mill::MillResult& r) {
       {"collisions_total", t.total_collisions()},
       {"collision_rate", collision_rate_json(t, T)},
       {"collision_rate_total", static_cast<double>(t.total_collisions()) / T},
-      {"impact_energy_by_kind", per_kind([&](int k) {
-         const auto s = scene.run.impact_speed;
-         return s == mill::ImpactSpeed::full ? t.energy_full[k] : s == mill::ImpactSpeed::full_once ? t.energy_once[k] : t.energy_normal[k];
-       })},
+      {"impact_energy_by_kind", per_kind([&](int k) { return t.energy(scene.run.impact_speed)[k]; })},
       {"collision_energy_spectrum", spectrum},
       {"power", r.power.mean},
       {"power_stderr", r.power.stderr_},

@@ -54,9 +54,13 @@ struct ImpactTotals {
   std::array<double, SpectrumBins::count> spectrum_energy{};   // [J]
 
   long total_collisions() const { long s = 0; for (long c : collisions) s += c; return s; }
+  // The energies by contact kind of one definition [J].
+  const std::array<double, dem::contact_kind_count>& energy(ImpactSpeed speed) const {
+    return speed == ImpactSpeed::normal ? energy_normal : speed == ImpactSpeed::full ? energy_full : energy_once;
+  }
   double total_energy(ImpactSpeed speed) const {
     double s = 0;
-    for (double e : speed == ImpactSpeed::normal ? energy_normal : speed == ImpactSpeed::full ? energy_full : energy_once) s += e;
+    for (double e : energy(speed)) s += e;
     return s;
   }
   long total_collisions_once() const { long s = 0; for (long c : collisions_once) s += c; return s; }

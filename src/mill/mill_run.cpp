@@ -350,7 +350,7 @@ MillResult run_specialised(const MillScene& scene, const SnapshotSink& snapshots
     const EnergyBalance balance{(power.tumbling + power.swing) * dt, power.dissipated + engine.take_dissipation(),
                                 energy_after - g.energy_before, 0.01 * energy_scale};
     g.energy_before = energy_after;
-    const double e_chosen = run.impact_speed == ImpactSpeed::normal ? e_normal : run.impact_speed == ImpactSpeed::full ? e_full : e_once;
+    const double e_chosen = t.total_energy(run.impact_speed) * per;  // bit for bit one of the three above
     result.batches.push_back({duration, e_chosen, e_normal, e_full, e_once, d_normal,
                               power.tumbling / static_cast<double>(batch_steps),
                               power.swing / static_cast<double>(batch_steps), t.total_collisions(), balance, batch_wall});
