@@ -4,13 +4,14 @@
 //     sizes, fin height, J, N/Nc), known relative noise per evaluation;
 //   - optionally a recorded DEM response (--grid FILE: a grid of measured designs with their
 //     standard errors, results/surrogate-grid/), replayed by multilinear interpolation with its
-//     measured noise.
+//     measured noise; --refine FILE inserts a denser grid of one ball size around the optimum
+//     (results/surrogate-grid-refined/, bench/grid_replay.h).
 // Metric: simple regret, the true value at the recommended design over the optimum, minus 1. The
 // surrogate recommends its best posterior mean; NLopt and random search their best noisy value
 // (what the tool reported before the surrogate). Each NLopt strategy is run afresh for each
 // budget (its budget is shared between the ball sizes, so a shorter run is a different run).
 //
-//   build/bench/surrogate_bench [--seeds 20] [--grid results/surrogate-grid/grid.csv] [--csv out.csv]
+//   build/bench/surrogate_bench [--seeds 20] [--grid results/surrogate-grid/grid.csv] [--refine FILE] [--csv out.csv]
 //                               [--methods eqi,aei,nei,ei,LN_BOBYQA,LN_COBYLA,GN_DIRECT_L,random]
 //                               [--problems mill,valley,two,DEM] [--trace] [--no-timing]
 // Beside the regret, each table gives the median regret of the best design evaluated (by its true
@@ -30,6 +31,7 @@
 #include <string>
 #include <vector>
 
+#include "bench/grid_replay.h"
 #include "optimizer/design_coding.h"
 #include "optimizer/gaussian_process.h"
 #include "optimizer/training_data.h"
@@ -179,68 +181,6 @@ double best_observed_truth(const std::vector<study::Record>& r, std::size_t n, c
   return truth;
 }
 
-// A recorded grid: design, mean and standard error of the objective, on a full factorial grid.
-struct Grid {
-  std::vector<double> axes[4];  // ball, fin, fill, speed
-  std::map<std::vector<double>, std::pair<double, double>> value;  // (mean, relative sd)
-  double interpolate(const study::Design& d, bool sd) const {
-    const double x[4] = {d.ball_diameter, d.fin_height, d.fill, d.speed_fraction};
-    int lo[4];
-    double t[4];
-    for (int a = 0; a < 4; ++a) {
-      const auto& v = axes[a];
-      if (v.size() == 1) {
-        lo[a] = 0;
-        t[a] = 0;
-        continue;
-      }
-      int i = static_cast<int>(std::upper_bound(v.begin(), v.end(), x[a]) - v.begin()) - 1;
-      i = std::clamp(i, 0, static_cast<int>(v.size()) - 2);
-      lo[a] = i;
-      t[a] = a == 0 ? 0.0 : std::clamp((x[a] - v[i]) / (v[i + 1] - v[i]), 0.0, 1.0);  // ball: a listed size
-      if (a == 0) lo[a] = static_cast<int>(std::find(v.begin(), v.end(), x[a]) - v.begin());
-    }
-    double sum = 0;
-    for (int c = 0; c < 16; ++c) {
-      double w = 1;
-      std::vector<double> key(4);
-      bool skip = false;
-      for (int a = 0; a < 4; ++a) {
-        const int up = (c >> a) & 1;
-        if (up && (axes[a].size() == 1 || a == 0)) {
-          skip = true;
-          break;
-        }
-        w *= up ? t[a] : 1 - t[a];
-        key[a] = axes[a][lo[a] + up];
-      }
-      if (skip || w == 0) continue;
-      const auto& [m, s] = value.at(key);
-      sum += w * (sd ? s : std::log(m));
-    }
-    return sd ? sum : std::exp(sum);
-  }
-};
-
-Grid read_grid(const std::string& file) {
-  Grid g;
-  std::ifstream in(file);
-  std::string line;
-  std::getline(in, line);  // header: ball_diameter,fin_height,fill,speed_fraction,objective,objective_log_sd
-  std::set<double> axes[4];
-  while (std::getline(in, line)) {
-    std::stringstream ss(line);
-    std::vector<double> v;
-    std::string cell;
-    while (std::getline(ss, cell, ',')) v.push_back(std::stod(cell));
-    if (v.size() < 6) continue;
-    for (int a = 0; a < 4; ++a) axes[a].insert(v[a]);
-    g.value[{v[0], v[1], v[2], v[3]}] = {v[4], v[5]};
-  }
-  for (int a = 0; a < 4; ++a) g.axes[a] = {axes[a].begin(), axes[a].end()};
-  return g;
-}
-
 double quantile(std::vector<double> v, double q) {
   std::sort(v.begin(), v.end());
   const double pos = q * static_cast<double>(v.size() - 1);
@@ -252,20 +192,21 @@ double quantile(std::vector<double> v, double q) {
 
 int main(int argc, char** argv) {
   int seeds = 20;
-  std::string grid_file, csv_file, method_list = "eqi,aei,nei,ei,LN_BOBYQA,LN_COBYLA,GN_DIRECT_L,random";
+  std::string grid_file, refine_file, csv_file, method_list = "eqi,aei,nei,ei,LN_BOBYQA,LN_COBYLA,GN_DIRECT_L,random";
   std::string problem_filter;  // comma-separated prefixes of problem names (empty: all)
   bool timing = true, trace = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--seeds" && i + 1 < argc) seeds = std::atoi(argv[++i]);
     else if (a == "--grid" && i + 1 < argc) grid_file = argv[++i];
+    else if (a == "--refine" && i + 1 < argc) refine_file = argv[++i];
     else if (a == "--csv" && i + 1 < argc) csv_file = argv[++i];
     else if (a == "--methods" && i + 1 < argc) method_list = argv[++i];
     else if (a == "--no-timing") timing = false;
     else if (a == "--trace") trace = true;
     else if (a == "--problems" && i + 1 < argc) problem_filter = argv[++i];
     else {
-      std::fprintf(stderr, "usage: surrogate_bench [--seeds N] [--grid FILE] [--csv FILE] [--methods a,b,...] [--problems mill,valley,two,DEM] [--trace] [--no-timing]\n");
+      std::fprintf(stderr, "usage: surrogate_bench [--seeds N] [--grid FILE] [--refine FILE] [--csv FILE] [--methods a,b,...] [--problems mill,valley,two,DEM] [--trace] [--no-timing]\n");
       return 2;
     }
   }
@@ -276,19 +217,30 @@ int main(int argc, char** argv) {
   std::vector<Problem> problems = {{"mill-like, 2 % noise", 0.02, mill_like, nullptr},
                                    {"valley, 1 % noise", 0.01, valley, nullptr},
                                    {"two basins, 3 % noise", 0.03, two_basins, nullptr}};
-  Grid grid;
+  bench::GridReplay grid;
   study::Study grid_space = base;
   if (!grid_file.empty()) {
-    grid = read_grid(grid_file);
-    grid_space.space.ball_diameter.values = grid.axes[0];
-    grid_space.space.fin_height = {std::nullopt, grid.axes[1].front(), grid.axes[1].back(), {}};
-    grid_space.space.fill = {std::nullopt, grid.axes[2].front(), grid.axes[2].back(), {}};
-    grid_space.space.speed_fraction = {std::nullopt, grid.axes[3].front(), grid.axes[3].back(), {}};
-    problems.push_back({"DEM grid (" + std::to_string(grid.value.size()) + " designs)", 0,
-                        [&grid](const study::Design& d) { return grid.interpolate(d, false); },
-                        [&grid](const study::Design& d) { return grid.interpolate(d, true); }});
+    try {
+      grid = bench::GridReplay(bench::read_grid_nodes(grid_file),
+                               refine_file.empty() ? std::vector<bench::GridNode>{} : bench::read_grid_nodes(refine_file));
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "surrogate_bench: %s: %s\n", (refine_file.empty() ? grid_file : refine_file).c_str(), e.what());
+      return 2;
+    }
+    grid_space.space.ball_diameter.values = grid.axis(0);
+    grid_space.space.fin_height = {std::nullopt, grid.axis(1).front(), grid.axis(1).back(), {}};
+    grid_space.space.fill = {std::nullopt, grid.axis(2).front(), grid.axis(2).back(), {}};
+    grid_space.space.speed_fraction = {std::nullopt, grid.axis(3).front(), grid.axis(3).back(), {}};
+    const auto at = [](const study::Design& d) {
+      return std::array<double, 4>{d.ball_diameter, d.fin_height, d.fill, d.speed_fraction};
+    };
+    std::string name = "DEM grid (" + std::to_string(grid.coarse_size()) + " designs";
+    if (grid.refined()) name += ", " + std::to_string(grid.refined_measured()) + " refined near the optimum";
+    problems.push_back({name + ")", 0, [&grid, at](const study::Design& d) { return grid.objective(at(d)); },
+                        [&grid, at](const study::Design& d) { return grid.log_sd(at(d)); }});
   }
-  // 64: a third of the recorded grid's 192 designs, issue 29's budget for it.
+  // 64: a third of the recorded coarse grid's 192 designs, issue 29's budget for it; a refinement
+  // adds nodes to the replay, not evaluations to the budget.
   const std::vector<int> budgets = {10, 15, 20, 30, 40, 60, 64};
   std::FILE* csv = csv_file.empty() ? nullptr : std::fopen(csv_file.c_str(), "w");
   if (csv) std::fprintf(csv, "problem,method,evaluations,seed,regret,best_evaluated_regret\n");
@@ -302,8 +254,7 @@ int main(int argc, char** argv) {
     }
     const study::Study& space = pb.name.rfind("DEM", 0) == 0 ? grid_space : base;
     if (pb.name.rfind("DEM", 0) == 0) {
-      pb.optimum = INFINITY;  // a multilinear interpolant takes its minimum at a grid node
-      for (const auto& [k, v] : grid.value) pb.optimum = std::min(pb.optimum, v.first);
+      pb.optimum = grid.optimum();
     } else {
       pb.optimum = optimum_of(space, pb.truth);
     }

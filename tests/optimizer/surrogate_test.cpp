@@ -8,6 +8,7 @@
 #include <random>
 #include <set>
 
+#include "bench/grid_replay.h"
 #include "optimizer/design_coding.h"
 #include "optimizer/recommendation.h"
 #include "optimizer/surrogate.h"
@@ -311,6 +312,72 @@ TEST(Surrogate, PowerLimitHoldsInTheProposalsAndTheAnswer) {
   ASSERT_TRUE(rec.found);
   EXPECT_TRUE(records[rec.best()->index].feasible);
   EXPECT_NEAR(coding.encode(records[rec.best()->index].design)(2), 0.5, 0.08) << "on the limit, the best it allows";
+}
+
+// surrogate_bench's replay of a recorded grid with a refinement inside it (bench/grid_replay.h).
+// Coarse: one ball size, fin {0, 2, 4} x fill {0, 2, 4} x speed {0, 2}, ln(time) linear (so the
+// coarse interpolant is exact); refined: fin {0, 1} x fill {3, 4} x speed {0, 1, 2}, each measured
+// node 1.5x the coarse law. The box is fin 0-2 x fill 2-4 x speed 0-2: its faces at fin 2 and
+// fill 2 lie inside the design space and take the coarse values; the others are bounds.
+double grid_law(double f, double j, double s) { return std::exp(1.0 + 0.1 * f - 0.2 * j + 0.05 * s); }
+
+std::vector<bench::GridNode> coarse_grid() {
+  std::vector<bench::GridNode> g;
+  for (double f : {0.0, 2.0, 4.0})
+    for (double j : {0.0, 2.0, 4.0})
+      for (double s : {0.0, 2.0}) g.push_back({{1.0, f, j, s}, grid_law(f, j, s), 0.01});
+  return g;
+}
+
+std::vector<bench::GridNode> refined_grid() {
+  std::vector<bench::GridNode> g;
+  for (double f : {0.0, 1.0})
+    for (double j : {3.0, 4.0})
+      for (double s : {0.0, 1.0, 2.0}) g.push_back({{1.0, f, j, s}, 1.5 * grid_law(f, j, s), 0.02});
+  return g;
+}
+
+TEST(GridReplay, ARefinementIsUsedInsideItsBoxAndIsContinuousAcrossItsInnerFace) {
+  const bench::GridReplay coarse(coarse_grid()), replay(coarse_grid(), refined_grid());
+  EXPECT_EQ(replay.refined_measured(), 12u);
+  EXPECT_NEAR(replay.objective({1.0, 1.0, 3.0, 1.0}) / grid_law(1, 3, 1), 1.5, 1e-12) << "a refined node";
+  EXPECT_NEAR(replay.log_sd({1.0, 1.0, 3.0, 1.0}), 0.02, 1e-12);
+  for (double f : {0.0, 0.7, 1.6, 2.0})
+    for (double s : {0.0, 0.3, 1.5}) {
+      EXPECT_NEAR(replay.objective({1.0, f, 1.2, s}), coarse.objective({1.0, f, 1.2, s}), 1e-12) << "outside the box";
+      for (double j : {2.0, 3.0}) {  // the box's inner face, and a plane of refined nodes
+        const double below = replay.objective({1.0, f, j - 1e-9, s}), above = replay.objective({1.0, f, j + 1e-9, s});
+        EXPECT_NEAR(above / below, 1.0, 1e-6) << "fin " << f << ", fill " << j << ", speed " << s;
+        const double inside = replay.objective({1.0, 2.0 - 1e-9, j + 0.4, s}), outside = replay.objective({1.0, 2.0 + 1e-9, j + 0.4, s});
+        EXPECT_NEAR(inside / outside, 1.0, 1e-6) << "across fin 2 at fill " << j + 0.4 << ", speed " << s;
+      }
+    }
+  EXPECT_NEAR(replay.objective({1.0, 0.5, 2.0, 0.5}), coarse.objective({1.0, 0.5, 2.0, 0.5}), 1e-12) << "on the inner face";
+}
+
+TEST(GridReplay, TheOptimumIsTheLeastNodeTheReplayUses) {
+  auto coarse = coarse_grid();
+  for (auto& n : coarse)
+    if (n.x[1] == 0 && n.x[2] == 4 && n.x[3] == 0) n.objective = 0.1;  // a coarse node inside the box, superseded
+  auto refined = refined_grid();
+  for (auto& n : refined)
+    if (n.x[1] == 1 && n.x[2] == 4 && n.x[3] == 1) n.objective = 0.5;  // the least the replay uses
+  const bench::GridReplay replay(coarse, refined);
+  EXPECT_NEAR(replay.optimum(), 0.5, 1e-12);
+  EXPECT_NEAR(bench::GridReplay(coarse_grid(), refined_grid()).optimum(), grid_law(2, 4, 0), 1e-12) << "a node of the inner face";
+  EXPECT_NEAR(bench::GridReplay(coarse).optimum(), 0.1, 1e-12);
+}
+
+TEST(GridReplay, RefusesARefinementThatWouldLeaveAStepOrAHole) {
+  auto on_face = refined_grid();
+  on_face.push_back({{1.0, 0.0, 2.0, 0.0}, 5.0, 0.02});  // measured on the inner face
+  EXPECT_THROW(bench::GridReplay(coarse_grid(), on_face), std::runtime_error);
+  auto holed = refined_grid();
+  holed.pop_back();
+  EXPECT_THROW(bench::GridReplay(coarse_grid(), holed), std::runtime_error);
+  auto other_size = refined_grid();
+  for (auto& n : other_size) n.x[0] = 2.0;
+  EXPECT_THROW(bench::GridReplay(coarse_grid(), other_size), std::runtime_error);
 }
 
 }  // namespace

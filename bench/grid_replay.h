@@ -1,0 +1,206 @@
+#pragma once
+// A recorded DEM response replayed as a function of the design (surrogate_bench --grid): the
+// grinding time by multilinear interpolation in ln(time) between measured designs, and each
+// design's relative noise by multilinear interpolation of the nodes' own.
+//
+// The coarse grid is a full factorial (ball size x fin height x J x N/Nc; results/surrogate-grid).
+// A refinement (--refine, results/surrogate-grid-refined) is a full factorial of one ball size
+// inside a box of the coarse grid whose corners are coarse nodes: inside the box the replay
+// interpolates between the refined nodes, outside it between the coarse ones. The box is the
+// smallest one of coarse nodes holding the refined designs; where a face of it lies inside the
+// design space (not on a bound), its nodes take the coarse interpolant's values, which the
+// refinement must not measure: multilinear interpolation of a multilinear function reproduces it,
+// so the replay is continuous across the face (a measured value there would leave a step). Every
+// other node of the box must be measured. The optimum is the least node value of what the replay
+// uses: the refined nodes inside the box, the coarse ones outside.
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <map>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace millopt::bench {
+
+// One measured design: ball diameter, fin height, fill, speed fraction; grinding time (s) and the
+// relative standard deviation of its DEM noise.
+struct GridNode {
+  std::array<double, 4> x;
+  double objective, log_sd;
+};
+
+// A full factorial over four axes; the first (ball size) is discrete: a design's size must be one
+// of its values, and nothing is interpolated between sizes.
+struct Lattice {
+  std::array<std::vector<double>, 4> axes;
+  std::map<std::array<double, 4>, std::pair<double, double>> value;  // (time, relative sd)
+
+  static Lattice of(const std::vector<GridNode>& nodes) {
+    Lattice g;
+    std::array<std::set<double>, 4> a;
+    for (const auto& n : nodes) {
+      for (int k = 0; k < 4; ++k) a[k].insert(n.x[k]);
+      g.value[n.x] = {n.objective, n.log_sd};
+    }
+    std::size_t size = 1;
+    for (int k = 0; k < 4; ++k) {
+      g.axes[k] = {a[k].begin(), a[k].end()};
+      size *= g.axes[k].size();
+    }
+    if (nodes.empty() || g.value.size() != size)
+      throw std::runtime_error(std::to_string(g.value.size()) + " designs do not fill their " + std::to_string(size) +
+                               "-point factorial grid");
+    return g;
+  }
+
+  bool holds_size(double ball) const { return std::find(axes[0].begin(), axes[0].end(), ball) != axes[0].end(); }
+
+  // ln(time) (sd false: returns the time) or the relative sd, multilinear in the cell of x (clamped
+  // to the grid's range).
+  double interpolate(const std::array<double, 4>& x, bool sd) const {
+    std::array<int, 4> lo{};
+    std::array<double, 4> t{};
+    lo[0] = static_cast<int>(std::find(axes[0].begin(), axes[0].end(), x[0]) - axes[0].begin());
+    if (lo[0] == static_cast<int>(axes[0].size())) throw std::runtime_error("a ball size the grid does not hold");
+    for (int a = 1; a < 4; ++a) {
+      const auto& v = axes[a];
+      if (v.size() == 1) continue;
+      int i = static_cast<int>(std::upper_bound(v.begin(), v.end(), x[a]) - v.begin()) - 1;
+      i = std::clamp(i, 0, static_cast<int>(v.size()) - 2);
+      lo[a] = i;
+      t[a] = std::clamp((x[a] - v[i]) / (v[i + 1] - v[i]), 0.0, 1.0);
+    }
+    double sum = 0;
+    for (int c = 0; c < 8; ++c) {  // the cell's corners along fin, fill and speed
+      double w = 1;
+      std::array<double, 4> key{axes[0][lo[0]], 0, 0, 0};
+      bool skip = false;
+      for (int a = 1; a < 4; ++a) {
+        const int up = (c >> (a - 1)) & 1;
+        if (up && axes[a].size() == 1) {
+          skip = true;
+          break;
+        }
+        w *= up ? t[a] : 1 - t[a];
+        key[a] = axes[a][lo[a] + up];
+      }
+      if (skip || w == 0) continue;
+      const auto& [m, s] = value.at(key);
+      sum += w * (sd ? s : std::log(m));
+    }
+    return sd ? sum : std::exp(sum);
+  }
+};
+
+class GridReplay {
+ public:
+  GridReplay() = default;
+  explicit GridReplay(const std::vector<GridNode>& coarse, const std::vector<GridNode>& refined = {})
+      : coarse_(Lattice::of(coarse)) {
+    if (!refined.empty()) refine(refined);
+  }
+
+  // The design space is the coarse grid's.
+  const std::vector<double>& axis(int a) const { return coarse_.axes[a]; }
+  bool refined() const { return refined_; }
+  std::size_t refined_measured() const { return measured_; }
+  std::size_t coarse_size() const { return coarse_.value.size(); }
+
+  double objective(const std::array<double, 4>& x) const { return of(x).interpolate(x, false); }
+  double log_sd(const std::array<double, 4>& x) const { return of(x).interpolate(x, true); }
+
+  // The least node value the replay uses: a multilinear interpolant takes its minimum at a node.
+  double optimum() const {
+    double best = std::numeric_limits<double>::infinity();
+    for (const auto& [x, v] : coarse_.value)
+      if (!in_box(x)) best = std::min(best, v.first);
+    if (refined_)
+      for (const auto& [x, v] : fine_.value) best = std::min(best, v.first);
+    return best;
+  }
+
+ private:
+  Lattice coarse_, fine_;
+  bool refined_ = false;
+  std::size_t measured_ = 0;
+
+  bool in_box(const std::array<double, 4>& x) const {
+    if (!refined_ || x[0] != fine_.axes[0][0]) return false;
+    for (int a = 1; a < 4; ++a)
+      if (x[a] < fine_.axes[a].front() || x[a] > fine_.axes[a].back()) return false;
+    return true;
+  }
+  const Lattice& of(const std::array<double, 4>& x) const { return in_box(x) ? fine_ : coarse_; }
+
+  void refine(const std::vector<GridNode>& refined) {
+    const double ball = refined.front().x[0];
+    if (!coarse_.holds_size(ball)) throw std::runtime_error("the refinement's ball size is not one of the coarse grid's");
+    std::map<std::array<double, 4>, std::pair<double, double>> measured;
+    std::array<std::set<double>, 4> axes;
+    axes[0] = {ball};
+    for (const auto& n : refined) {
+      if (n.x[0] != ball) throw std::runtime_error("a refinement holds one ball size");
+      measured[n.x] = {n.objective, n.log_sd};
+      for (int a = 1; a < 4; ++a) axes[a].insert(n.x[a]);
+    }
+    // The box: for each axis the coarse nodes at or just beyond the refined values' extremes.
+    std::array<bool, 4> inner_lo{}, inner_hi{};  // a face of the box inside the design space
+    std::array<double, 4> lo{ball, 0, 0, 0}, hi{ball, 0, 0, 0};
+    for (int a = 1; a < 4; ++a) {
+      const auto& c = coarse_.axes[a];
+      const auto l = std::upper_bound(c.begin(), c.end(), *axes[a].begin());
+      const auto h = std::lower_bound(c.begin(), c.end(), *axes[a].rbegin());
+      if (l == c.begin() || h == c.end()) throw std::runtime_error("a refined design lies outside the coarse grid");
+      lo[a] = *(l - 1);
+      hi[a] = *h;
+      inner_lo[a] = lo[a] > c.front();
+      inner_hi[a] = hi[a] < c.back();
+      for (double v : c)
+        if (v >= lo[a] && v <= hi[a]) axes[a].insert(v);
+    }
+    std::vector<GridNode> nodes;
+    std::array<double, 4> x{ball, 0, 0, 0};
+    for (double f : axes[1])
+      for (double j : axes[2])
+        for (double s : axes[3]) {
+          x[1] = f;
+          x[2] = j;
+          x[3] = s;
+          bool face = false;
+          for (int a = 1; a < 4; ++a) face |= (inner_lo[a] && x[a] == lo[a]) || (inner_hi[a] && x[a] == hi[a]);
+          const auto m = measured.find(x);
+          if (face && m != measured.end())
+            throw std::runtime_error("a refined design on a face of the box inside the design space would leave a step in the replay");
+          if (!face && m == measured.end()) throw std::runtime_error("the refinement leaves a node of its box unmeasured");
+          nodes.push_back(face ? GridNode{x, coarse_.interpolate(x, false), coarse_.interpolate(x, true)}
+                               : GridNode{x, m->second.first, m->second.second});
+        }
+    fine_ = Lattice::of(nodes);
+    measured_ = measured.size();
+    refined_ = true;
+  }
+};
+
+// A grid file: a header line, then ball_diameter,fin_height,fill,speed_fraction,objective,objective_log_sd
+// (bench/grid_from_journal.py).
+inline std::vector<GridNode> read_grid_nodes(const std::string& file) {
+  std::ifstream in(file);
+  if (!in) throw std::runtime_error("cannot read " + file);
+  std::vector<GridNode> nodes;
+  std::string line;
+  std::getline(in, line);
+  while (std::getline(in, line)) {
+    std::stringstream ss(line);
+    std::vector<double> v;
+    for (std::string cell; std::getline(ss, cell, ',');) v.push_back(std::stod(cell));
+    if (v.size() >= 6) nodes.push_back({{v[0], v[1], v[2], v[3]}, v[4], v[5]});
+  }
+  return nodes;
+}
+
+}  // namespace millopt::bench
