@@ -139,8 +139,11 @@ json run() {
        {"settle_time", number("The charge settles in the resting pot for this long [s].").min(0).max(100).byDefault(r.settle_time)},
        {"warmup_revolutions", number("Revolutions after spin-up that are discarded [revolutions].").min(0).max(1000)
                                   .byDefault(r.warmup_revolutions)},
-       {"sample_revolutions", integer("Sampled revolutions, one batch each, for the mean and its standard error [revolutions].")
+       {"sample_revolutions", integer("Sampled revolutions, one batch each (or batches_per_revolution), for the mean and its standard error [revolutions].")
                                   .min(2).max(10000).byDefault(r.sample_revolutions)},
+       {"batches_per_revolution", integer("Batches each sampled revolution (swing period of a rocking mill) is cut into, "
+                                          "for more batch means in the same sampled window.")
+                                      .min(1).max(64).byDefault(r.batches_per_revolution)},
        {"seed", integer("Seed of the initial placement.").min(0).max(4294967295.0).byDefault(r.seed)},
        {"threads", integer("OpenMP threads of the step.").min(1).max(256).byDefault(r.threads)},
        {"impact_speed", choice("The speed E_W counts: \"normal\" (the default: the normal relative speed at impact), \"full\" "

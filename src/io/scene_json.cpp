@@ -182,7 +182,7 @@ dem::LawPrecision read_law_precision(const JsonNode& n) {
 void read_run(const JsonNode& r, MillScene& s) {
   r.expect_object({"time_step", "settle_time", "warmup_revolutions", "sample_revolutions", "seed", "threads",
                    "impact_speed", "neighbour_skin", "target_relative_error", "convergence", "periodic_slice", "end_correction",
-                   "law_precision", "collision_hold_time", "collision_min_normal_speed"});
+                   "law_precision", "collision_hold_time", "collision_min_normal_speed", "batches_per_revolution"});
   if (r.has("convergence") && !r.has("target_relative_error"))
     r.at("convergence").fail("run.convergence only together with run.target_relative_error");
   auto& run = s.run;
@@ -199,6 +199,9 @@ void read_run(const JsonNode& r, MillScene& s) {
   run.sample_revolutions = static_cast<int>(integer_or(r, "sample_revolutions", run.sample_revolutions,
                                                        "a whole number of revolutions from 2 to 10000 (batches for the standard error)",
                                                        [](long v) { return v >= 2 && v <= 10000; }));
+  run.batches_per_revolution = static_cast<int>(integer_or(r, "batches_per_revolution", run.batches_per_revolution,
+                                                           "a whole number of batches per revolution (per swing period) from 1 to 64",
+                                                           [](long v) { return v >= 1 && v <= 64; }));
   run.seed = static_cast<std::uint32_t>(integer_or(r, "seed", run.seed, "a seed from 0 to 4294967295",
                                                    [](long v) { return v >= 0 && v <= 4294967295L; }));
   run.threads = static_cast<int>(integer_or(r, "threads", run.threads, "a thread count from 1 to 256", [](long v) { return v >= 1 && v <= 256; }));
@@ -332,6 +335,7 @@ nlohmann::json scene_to_json(const MillScene& s) {
                {"neighbour_skin", s.run.neighbour_skin}}}};
   if (s.run.periodic_slice > 0) out["run"]["periodic_slice"] = s.run.periodic_slice;
   if (s.run.end_correction) out["run"]["end_correction"] = true;
+  if (s.run.batches_per_revolution != 1) out["run"]["batches_per_revolution"] = s.run.batches_per_revolution;
   // Only when set: the derived defaults leave the scene (and its hash) as it was before they existed.
   if (s.run.collision_hold_time >= 0) out["run"]["collision_hold_time"] = s.run.collision_hold_time;
   if (s.run.collision_min_normal_speed >= 0) out["run"]["collision_min_normal_speed"] = s.run.collision_min_normal_speed;

@@ -20,7 +20,7 @@ json scene_wire_json(const mill::MillScene& s) {
             {"run", {r.time_step, r.time_step_auto, r.time_step_factor, r.settle_time, r.warmup_revolutions,
                      r.sample_revolutions, r.seed, r.threads, static_cast<int>(r.impact_speed), static_cast<int>(r.law_precision),
                      r.neighbour_skin, r.periodic_slice, r.end_correction, r.batch_revolutions, r.predicted_relative_error,
-                     r.periodic_slice_diameters, r.collision_hold_time, r.collision_min_normal_speed}},
+                     r.periodic_slice_diameters, r.collision_hold_time, r.collision_min_normal_speed, r.batches_per_revolution}},
             {"snapshot_times", s.snapshot_times}};
   if (s.rocking) j["rocking"] = {s.rocking->amplitude, s.rocking->frequency};
   return j;
@@ -68,6 +68,7 @@ mill::MillScene scene_from_wire(const json& j) {
   run.periodic_slice_diameters = r.at(15);
   run.collision_hold_time = r.at(16);
   run.collision_min_normal_speed = r.at(17);
+  run.batches_per_revolution = r.at(18);
   s.snapshot_times = j.at("snapshot_times").get<std::vector<double>>();
   if (j.contains("rocking")) s.rocking = mill::Rocking{j["rocking"].at(0).get<double>(), j["rocking"].at(1).get<double>()};
   return s;

@@ -234,7 +234,7 @@ MillResult run_specialised(const MillScene& scene, const SnapshotSink& snapshots
   const auto steps_for = [dt](double seconds) { return std::max(1L, std::lround(seconds / dt)); };
 
   // Sample: batches of one revolution, or for a rocking mill of one swing period, enough of
-  // them (at least 2) to cover the requested revolutions.
+  // them (at least 2) to cover the requested revolutions; each cut into batches_per_revolution.
   double batch_time = run.batch_revolutions * scene.revolution_period();
   int batches = run.sample_revolutions;
   if (HasRocking) {
@@ -242,6 +242,8 @@ MillResult run_specialised(const MillScene& scene, const SnapshotSink& snapshots
     batches = std::max(2, static_cast<int>(std::ceil(run.sample_revolutions * scene.revolution_period() / swing_period)));
     batch_time = run.batch_revolutions * swing_period;
   }
+  batches *= run.batches_per_revolution;
+  batch_time /= run.batches_per_revolution;
   const long batch_steps = steps_for(batch_time);
   double charge_mass = 0;
   for (std::size_t i = 0; i < p.size(); ++i) charge_mass += p.mass[i];

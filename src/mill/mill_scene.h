@@ -57,6 +57,10 @@ struct RunSettings {
   // Length of one sampling batch in revolutions (not a scene key: short probes and tests use
   // it); a rocking mill's batches are swing periods regardless.
   double batch_revolutions = 1.0;
+  // Batches per sampled revolution (per swing period for a rocking mill), the scene key
+  // run.batches_per_revolution: the sampled window stays sample_revolutions long and is cut into
+  // sample_revolutions x this many batches, so that the standard error comes from more batch means.
+  int batches_per_revolution = 1;
   // Set by run.target_relative_error: the relative error of E_W and power the convergence
   // table predicts for the fidelity it picked (0: not known). Not a key of its own.
   double predicted_relative_error = 0.0;

@@ -147,7 +147,7 @@ void add_evaluations_table(ReportDocument& doc, const Records& records, const st
     rows.push_back(std::move(row));
   }
   doc.heading("Every evaluation");
-  doc.paragraph("Uncertainties are standard errors from batch means (one batch per revolution or swing period), printed to "
+  doc.paragraph("Uncertainties are standard errors from batch means (one batch per revolution or swing period, or run.batches_per_revolution of them), printed to "
                 "the digits they support (one significant digit below ten batches, two from ten; a leading 1 keeps two); "
                 "Kp, the grinding time, the specific energy and the throughput carry the E_W error and the calibration's "
                 "coefficient error, the specific energy the power's as well. dt / limit: the time step over the explicit "

@@ -100,7 +100,7 @@ std::vector<Sample> inline_samples() {
     "wall": {"youngs_modulus": 5e7, "poisson_ratio": 0.25, "friction": 0.5},
     "powder": {"mass": 0.05},
     "contact": {"model": "voigt", "damping": {"restitution": 0.5}},
-    "run": {"time_step": 1e-5, "settle_time": 0.05, "warmup_revolutions": 0.2, "sample_revolutions": 2, "seed": 3,
+    "run": {"time_step": 1e-5, "settle_time": 0.05, "warmup_revolutions": 0.2, "sample_revolutions": 2, "batches_per_revolution": 4, "seed": 3,
             "threads": 1, "impact_speed": "full_once", "neighbour_skin": 0.001, "law_precision": "single",
             "collision_hold_time": 3e-5, "collision_min_normal_speed": "auto"},
     "output": {"snapshot_times": [0.1, 0.2]}})");
@@ -139,7 +139,7 @@ std::vector<Sample> inline_samples() {
                   "x_tolerance_relative": 0.01, "initial_designs": 8, "batch_size": 2, "acquisition": "ei",
                   "cost_aware": false, "stop_improvement": 0.1},
     "run": {"time_step": "auto", "settle_time": 0.05, "warmup_revolutions": 0.2, "sample_revolutions": 2,
-            "impact_speed": "normal", "neighbour_skin": 0.0005, "law_precision": "double", "collision_hold_time": "auto",
+            "batches_per_revolution": 2, "impact_speed": "normal", "neighbour_skin": 0.0005, "law_precision": "double", "collision_hold_time": "auto",
             "collision_min_normal_speed": 2e-4},
     "fidelity": {"explore": {"run": {"sample_revolutions": 2}, "slice_diameters": 8, "relative_error": 0.1},
                  "confirm": {"run": {"sample_revolutions": 4}, "relative_error": 0.05}, "confirm_designs": 2}})");

@@ -67,6 +67,7 @@ inline std::string scene_differences(const mill::MillScene& a, const mill::MillS
   same("run.settle_time", r.settle_time, s.settle_time);
   same("run.warmup_revolutions", r.warmup_revolutions, s.warmup_revolutions);
   same("run.sample_revolutions", r.sample_revolutions, s.sample_revolutions);
+  same("run.batches_per_revolution", r.batches_per_revolution, s.batches_per_revolution);
   same("run.seed", r.seed, s.seed);
   same("run.threads", r.threads, s.threads);
   same("run.impact_speed", static_cast<int>(r.impact_speed), static_cast<int>(s.impact_speed));

@@ -101,6 +101,7 @@ TEST(SceneRoundTrip, FieldsAwayFromTheirDefaultsReadBack) {
   s.run.settle_time = 0.3;
   s.run.warmup_revolutions = 1.5;
   s.run.sample_revolutions = 5;
+  s.run.batches_per_revolution = 4;
   s.run.seed = 77;
   s.run.threads = 3;
   s.run.impact_speed = mill::ImpactSpeed::full_once;
@@ -145,6 +146,7 @@ TEST(SceneRoundTrip, TheComparisonSeesEveryFieldItNames) {
       {"contact.damping_ratio", [](mill::MillScene& s) { s.damping_ratio += 0.1; }},
       {"run.time_step", [](mill::MillScene& s) { s.run.time_step *= 0.5; }},
       {"run.seed", [](mill::MillScene& s) { ++s.run.seed; }},
+      {"run.batches_per_revolution", [](mill::MillScene& s) { s.run.batches_per_revolution = 2; }},
       {"run.impact_speed", [](mill::MillScene& s) { s.run.impact_speed = mill::ImpactSpeed::full; }},
       {"run.collision_hold_time", [](mill::MillScene& s) { s.run.collision_hold_time = 2e-5; }},
       {"run.collision_min_normal_speed", [](mill::MillScene& s) { s.run.collision_min_normal_speed = 1e-3; }},

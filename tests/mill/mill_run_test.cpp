@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
 
 #include "mill/mill_run.h"
 #include "scenes.h"
@@ -125,6 +126,36 @@ TEST(MillRun, SameSeedAndThreadsGiveIdenticalResults) {
   expect_identical(a, b);
   s.run.seed = 2;
   EXPECT_NE(run_mill(s).totals.total_collisions(), a.totals.total_collisions()) << "the seed changes the packing";
+}
+
+// run.batches_per_revolution cuts the same sampled window into k times as many batches of 1/k
+// the length (to one step). Each batch end starts a new engine call, which refreshes the
+// candidate pairs, so the trajectory is not the whole-batch run's bit for bit (the chaos of the
+// charge does the rest): E_W and the normal dissipation agree within 3 combined standard errors.
+TEST(MillRun, BatchesPerRevolutionCutTheSameSampledWindow) {
+  MillScene s = testing::lab_scene(60, 0.8, true);
+  s.run.settle_time = 0.1;
+  s.run.warmup_revolutions = 0.1;
+  s.run.sample_revolutions = 4;
+  const MillResult whole = run_mill(s);
+  s.run.batches_per_revolution = 4;
+  const MillResult cut = run_mill(s);
+  ASSERT_EQ(whole.batches.size(), 4u);
+  ASSERT_EQ(cut.batches.size(), 16u);
+  const double dt = s.run.time_step;
+  for (const auto& b : cut.batches) EXPECT_NEAR(b.duration, whole.batches[0].duration / 4, dt);
+  EXPECT_NEAR(cut.sampled_time, whole.sampled_time, 8 * dt);
+  EXPECT_TRUE(agree("E_W", whole.specific_impact_energy, cut.specific_impact_energy));
+  EXPECT_TRUE(agree("normal dissipation", whole.specific_dissipation_normal, cut.specific_dissipation_normal));
+  // A rocking mill's batches are swing periods (at least 2), cut the same way.
+  MillScene rocking = testing::lab_scene(20, 0.8, true);
+  rocking.rocking = Rocking{30.0 * std::numbers::pi / 180, 1.0};  // ceil(2 x 0.61 s / 1 s) = 2 swings
+  rocking.run.settle_time = 0.05;
+  rocking.run.warmup_revolutions = 0.05;
+  rocking.run.batches_per_revolution = 2;
+  const MillResult swung = run_mill(rocking);
+  ASSERT_EQ(swung.batches.size(), 4u);
+  EXPECT_NEAR(swung.batches[0].duration, 0.5, dt);
 }
 
 // A different thread count may sum the forces in another order, so the trajectory may differ;
