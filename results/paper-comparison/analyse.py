@@ -1,0 +1,145 @@
+#!/usr/bin/env python3
+"""The paper's four findings from the runs of results/paper-comparison/ (issue 35).
+
+    results/paper-comparison/analyse.py RUNS_DIR
+
+RUNS_DIR holds one folder per scene of scenes/ (millopt simulate SCENE --out RUNS_DIR/NAME), each
+with its summary.json. Writes, beside this file, points.csv (every run, the four E_W definitions,
+with standard errors from all batches and from batches merged in pairs, and the lag-1
+autocorrelation of the batch means) and findings.json (the comparisons), and prints both as
+Markdown tables.
+"""
+import csv
+import json
+import math
+import os
+import sys
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+DEFINITIONS = [  # summary.json key of the batch figure, label
+    ("specific_impact_energy_normal", "normal"),
+    ("specific_impact_energy_full", "full"),
+    ("specific_impact_energy_full_once", "full_once"),
+    ("specific_dissipation_normal", "normal dissipation"),
+]
+
+
+def mean(x):
+    return sum(x) / len(x)
+
+
+def stderr(x):
+    m = mean(x)
+    return math.sqrt(sum((v - m) ** 2 for v in x) / (len(x) - 1) / len(x))
+
+
+def lag1(x):
+    """Lag-1 autocorrelation of a series (about -1/n when uncorrelated)."""
+    m = mean(x)
+    den = sum((v - m) ** 2 for v in x)
+    return sum((x[i] - m) * (x[i + 1] - m) for i in range(len(x) - 1)) / den if den > 0 else float("nan")
+
+
+def merged(x, k):
+    """Means of k consecutive batches (the batches are equally long)."""
+    return [mean(x[i:i + k]) for i in range(0, len(x) - len(x) % k, k)]
+
+
+def load(runs):
+    points = {}
+    for name in sorted(os.listdir(runs)):
+        path = os.path.join(runs, name, "summary.json")
+        if not os.path.exists(path):
+            continue
+        s = json.load(open(path))
+        p = {"name": name, "batches": len(s["batches"]), "sampled_time": s["sampled_time"],
+             "wall_time": s["wall_time"], "balls": s["balls"], "build": s["provenance"]["git_describe"],
+             "power": s["power"], "power_stderr": s["power_stderr"], "swing_power": s.get("swing_power", 0.0)}
+        for key, label in DEFINITIONS:
+            x = [b[key] for b in s["batches"]]
+            pairs = merged(x, 2)
+            p[label] = {"mean": mean(x), "stderr": stderr(x), "stderr_pairs": stderr(pairs) if len(pairs) > 1 else None,
+                        "lag1": lag1(x), "batches": x}
+        points[name] = p
+    return points
+
+
+def ratio(a, b):
+    """a / b - 1 and its standard error (independent runs)."""
+    r = a["mean"] / b["mean"]
+    e = r * math.hypot(a["stderr"] / a["mean"], b["stderr"] / b["mean"])
+    return r - 1, e
+
+
+COMPARISONS = [  # finding, (point, reference point), what the paper shows
+    ("F1 rocking / tumbling, 0.8 Nc (whole pot, 20 mm fins)", "rocking-0.8Nc-whole", "tumbling-0.8Nc-whole",
+     "about equal (same Kp at 0.8 Nc, one Kp-E_W line)"),
+    ("F2 fin 5 mm / fin 10 mm, 0.8 Nc (slice, end correction)", "fin05-0.8Nc-slice120-ec", "fin10-0.8Nc-slice120-ec",
+     "> 0 (maximum near 5 mm)"),
+    ("F2 fin 5 mm / fin 0 mm", "fin05-0.8Nc-slice120-ec", "fin00-0.8Nc-slice120-ec", "> 0 (fins raise E_W somewhat)"),
+    ("F2 fin 5 mm / fin 20 mm", "fin05-0.8Nc-slice120-ec", "fin20-0.8Nc-slice120-ec", "> 0 (maximum near 5 mm)"),
+    ("F3 tumbling 1.0 Nc / 0.8 Nc (whole pot)", "tumbling-1.0Nc-whole", "tumbling-0.8Nc-whole", "< 0 (a drop)"),
+    ("F4 10 mm / 15 mm balls, equal mass, 0.8 Nc (slice 120 mm)", "balls10-0.8Nc-slice120", "tumbling-0.8Nc-slice120",
+     "> 0 (smaller balls, larger E_W)"),
+    ("check: slice 120 mm / whole pot, 15 mm, 0.8 Nc", "tumbling-0.8Nc-slice120", "tumbling-0.8Nc-whole", "0"),
+    ("check: end-corrected slice / whole pot, 20 mm fins", "fin20-0.8Nc-slice120-ec", "tumbling-0.8Nc-whole", "0"),
+]
+
+
+def main():
+    runs = sys.argv[1]
+    points = load(runs)
+    with open(os.path.join(HERE, "points.csv"), "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(["run", "batches", "sampled_time_s", "balls", "wall_time_s", "build", "power_W", "power_stderr_W",
+                    "swing_power_W", "definition", "E_W", "stderr", "stderr_from_pairs", "lag1_autocorrelation"])
+        for p in points.values():
+            for _, label in DEFINITIONS:
+                d = p[label]
+                w.writerow([p["name"], p["batches"], f"{p['sampled_time']:.4f}", p["balls"], f"{p['wall_time']:.0f}",
+                            p["build"], f"{p['power']:.2f}", f"{p['power_stderr']:.2f}", f"{p['swing_power']:.2f}", label,
+                            f"{d['mean']:.4f}", f"{d['stderr']:.4f}",
+                            "" if d["stderr_pairs"] is None else f"{d['stderr_pairs']:.4f}", f"{d['lag1']:.3f}"])
+    print("| run | batches | " + " | ".join(l for _, l in DEFINITIONS) + " | lag-1 (n / f / fo / d) | SE pairs / SE (n) |")
+    print("|---|---|" + "---|" * (len(DEFINITIONS) + 2))
+    for p in points.values():
+        cells = [f"{p[l]['mean']:.3f} +- {p[l]['stderr']:.3f}" for _, l in DEFINITIONS]
+        lags = " / ".join(f"{p[l]['lag1']:+.2f}" for _, l in DEFINITIONS)
+        sp = p["normal"]["stderr_pairs"]
+        print(f"| {p['name']} | {p['batches']} | " + " | ".join(cells) + f" | {lags} | "
+              + ("" if sp is None else f"{sp / p['normal']['stderr']:.2f}") + " |")
+    # Pooled autocorrelation: the mean lag-1 over the tumbling runs, per definition, against the
+    # -1/n an uncorrelated series of n batches gives on average, and the spread the mean has then.
+    pooled = {}
+    for _, l in DEFINITIONS:
+        rs = [(p[l]["lag1"], p["batches"]) for p in points.values() if not p["name"].startswith("rocking")]
+        if rs:
+            expected = mean([-1 / n for _, n in rs])
+            spread = math.sqrt(sum(1 / n for _, n in rs)) / len(rs)  # sd of a lag-1 estimate ~ 1/sqrt(n)
+            ratios = [p[l]["stderr_pairs"] / p[l]["stderr"] for p in points.values()
+                      if not p["name"].startswith("rocking") and p[l]["stderr_pairs"]]
+            pooled[l] = {"mean_lag1": mean([r for r, _ in rs]), "expected_if_uncorrelated": expected,
+                         "sd_of_mean_if_uncorrelated": spread, "runs": len(rs),
+                         "mean_stderr_ratio_pairs_over_all": mean(ratios) if ratios else None}
+    print("\npooled lag-1 over tumbling runs:", json.dumps(pooled, indent=1))
+    findings = []
+    print("\n| comparison | paper | " + " | ".join(l for _, l in DEFINITIONS) + " |")
+    print("|---|---|" + "---|" * len(DEFINITIONS))
+    for what, a, b, paper in COMPARISONS:
+        if a not in points or b not in points:
+            continue
+        row = {"comparison": what, "point": a, "reference": b, "paper": paper}
+        cells = []
+        for _, l in DEFINITIONS:
+            d, e = ratio(points[a][l], points[b][l])
+            row[l] = {"relative_difference": d, "stderr": e, "z": d / e if e > 0 else None}
+            cells.append(f"{100 * d:+.1f} +- {100 * e:.1f} % ({d / e:+.1f} se)")
+        findings.append(row)
+        print(f"| {what} | {paper} | " + " | ".join(cells) + " |")
+    json.dump({"pooled_lag1": pooled, "findings": findings,
+               "points": {k: {kk: vv for kk, vv in v.items()} for k, v in points.items()}},
+              open(os.path.join(HERE, "findings.json"), "w"), indent=1)
+
+
+if __name__ == "__main__":
+    main()
