@@ -6,8 +6,9 @@
 // The coarse grid is a full factorial (ball size x fin height x J x N/Nc; results/surrogate-grid).
 // A refinement (--refine, results/surrogate-grid-refined) is a full factorial of one ball size
 // inside a box of the coarse grid whose corners are coarse nodes: inside the box the replay
-// interpolates between the refined nodes, outside it between the coarse ones. The box is the
-// smallest one of coarse nodes holding the refined designs; where a face of it lies inside the
+// interpolates between the refined nodes, outside it between the coarse ones. The box reaches, on
+// each axis, the coarse node beyond the refined designs' extremes (or the bound where they reach
+// it, so that a refined plane at an inner coarse node lies inside the box); where a face of it lies inside the
 // design space (not on a bound), its nodes take the coarse interpolant's values, which the
 // refinement must not measure: multilinear interpolation of a multilinear function reproduces it,
 // so the replay is continuous across the face (a measured value there would leave a step). Every
@@ -148,16 +149,19 @@ class GridReplay {
       measured[n.x] = {n.objective, n.log_sd};
       for (int a = 1; a < 4; ++a) axes[a].insert(n.x[a]);
     }
-    // The box: for each axis the coarse nodes at or just beyond the refined values' extremes.
+    // The box: for each axis the coarse nodes just beyond the refined values' extremes, or the
+    // bound where they reach it (a refined plane at an inner coarse node is then inside the box).
     std::array<bool, 4> inner_lo{}, inner_hi{};  // a face of the box inside the design space
     std::array<double, 4> lo{ball, 0, 0, 0}, hi{ball, 0, 0, 0};
     for (int a = 1; a < 4; ++a) {
       const auto& c = coarse_.axes[a];
-      const auto l = std::upper_bound(c.begin(), c.end(), *axes[a].begin());
-      const auto h = std::lower_bound(c.begin(), c.end(), *axes[a].rbegin());
-      if (l == c.begin() || h == c.end()) throw std::runtime_error("a refined design lies outside the coarse grid");
-      lo[a] = *(l - 1);
-      hi[a] = *h;
+      const double least = *axes[a].begin(), most = *axes[a].rbegin();
+      const auto l = std::lower_bound(c.begin(), c.end(), least);
+      const auto h = std::upper_bound(c.begin(), c.end(), most);
+      if ((least != c.front() && l == c.begin()) || (most != c.back() && h == c.end()))
+        throw std::runtime_error("a refined design lies outside the coarse grid");
+      lo[a] = least == c.front() ? least : *(l - 1);
+      hi[a] = most == c.back() ? most : *h;
       inner_lo[a] = lo[a] > c.front();
       inner_hi[a] = hi[a] < c.back();
       for (double v : c)

@@ -355,6 +355,22 @@ TEST(GridReplay, ARefinementIsUsedInsideItsBoxAndIsContinuousAcrossItsInnerFace)
   EXPECT_NEAR(replay.objective({1.0, 0.5, 2.0, 0.5}), coarse.objective({1.0, 0.5, 2.0, 0.5}), 1e-12) << "on the inner face";
 }
 
+TEST(GridReplay, ARefinedPlaneAtAnInnerCoarseNodeLiesInsideTheBox) {
+  // Coarse fill {0, 2, 4, 6}; refined fill {4, 5, 6}: the box reaches down to fill 2, so that the
+  // measured plane at fill 4 is used and the replay stays continuous at fill 2.
+  std::vector<bench::GridNode> coarse, refined;
+  for (double f : {0.0, 2.0, 4.0})
+    for (double j : {0.0, 2.0, 4.0, 6.0})
+      for (double s : {0.0, 2.0}) coarse.push_back({{1.0, f, j, s}, grid_law(f, j, s), 0.01});
+  for (double f : {0.0, 1.0})
+    for (double j : {4.0, 5.0, 6.0})
+      for (double s : {0.0, 1.0, 2.0}) refined.push_back({{1.0, f, j, s}, 1.5 * grid_law(f, j, s), 0.02});
+  const bench::GridReplay base(coarse), replay(coarse, refined);
+  EXPECT_NEAR(replay.objective({1.0, 0.0, 4.0, 1.0}) / grid_law(0, 4, 1), 1.5, 1e-12) << "the plane at fill 4";
+  EXPECT_NEAR(replay.objective({1.0, 0.5, 1.5, 0.5}), base.objective({1.0, 0.5, 1.5, 0.5}), 1e-12) << "below the box";
+  EXPECT_NEAR(replay.objective({1.0, 0.5, 2.0 + 1e-9, 0.5}) / replay.objective({1.0, 0.5, 2.0 - 1e-9, 0.5}), 1.0, 1e-6);
+}
+
 TEST(GridReplay, TheOptimumIsTheLeastNodeTheReplayUses) {
   auto coarse = coarse_grid();
   for (auto& n : coarse)
