@@ -8,11 +8,12 @@
 One row a design: the four design variables, the objective (grinding time, s) and the relative
 standard deviation of its DEM noise (`objective_log_noise`: the batch-means error of E_W carried
 through Kp(E_W), without the calibration's own error, which is the same for every optimiser).
-The journals' records together must fill a full factorial grid, each design the same number of
-times at distinct seeds (replicates at one fidelity): a design's objective is then the geometric
-mean of its replicates' (the mean of ln time, equal weights, since weighting by the noisy
-variances would favour the lucky draws), and its relative sd the root of the summed variances
-over the count. Refuses a failed point, since the replay interpolates a full factorial.
+The journals' records together must fill a full factorial grid; a design measured at several
+seeds (replicates at one fidelity; the count may differ between designs, and each row's sd says
+what it has) is the geometric mean of its replicates (the mean of ln time, equal weights, since
+weighting by the noisy variances would favour the lucky draws), with the root of the summed
+variances over the count as its relative sd. Refuses a failed point, since the replay
+interpolates a full factorial, and a design twice at one seed (a repeat, not a replicate).
 """
 import json
 import math
@@ -41,9 +42,6 @@ def main(paths):
         size *= len({k[a] for k in designs})
     if len(designs) != size:
         sys.exit(f"{' '.join(paths)}: {len(designs)} designs do not fill their {size}-point factorial grid")
-    counts = {len(v) for v in designs.values()}
-    if len(counts) != 1:
-        sys.exit(f"{' '.join(paths)}: the designs have {sorted(counts)} replicates; the grid needs as many of each")
     if any(len({s for s, _, _ in v}) != len(v) for v in designs.values()):
         sys.exit(f"{' '.join(paths)}: a design twice at one seed is a repeat, not a replicate")
     print(",".join(VARS) + ",objective,objective_log_sd")
