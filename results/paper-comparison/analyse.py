@@ -55,11 +55,19 @@ def load(runs):
         p = {"name": name, "batches": len(s["batches"]), "sampled_time": s["sampled_time"],
              "wall_time": s["wall_time"], "balls": s["balls"], "build": s["provenance"]["git_describe"],
              "power": s["power"], "power_stderr": s["power_stderr"], "swing_power": s.get("swing_power", 0.0)}
+        # A rocking run's batches are quarter swings, whose means follow the swing's phase (the
+        # charge runs one way, then back): its statistics come from half swings, mirror images of
+        # each other, two batches merged.
+        merge = 2 if name.startswith("rocking") else 1
+        p["batches"] = len(s["batches"]) // merge
         for key, label in DEFINITIONS:
-            x = [b[key] for b in s["batches"]]
+            x = merged([b[key] for b in s["batches"]], merge)
             pairs = merged(x, 2)
+            h = len(x) // 2  # drift: the second half of the window against the first
             p[label] = {"mean": mean(x), "stderr": stderr(x), "stderr_pairs": stderr(pairs) if len(pairs) > 1 else None,
-                        "lag1": lag1(x), "batches": x}
+                        "lag1": lag1(x), "drift": mean(x[len(x) - h:]) / mean(x[:h]) - 1,
+                        "drift_stderr": math.hypot(stderr(x[:h]), stderr(x[len(x) - h:])) / mean(x[:h]) if h > 1 else None,
+                        "batches": x}
         points[name] = p
     return points
 
@@ -100,14 +108,17 @@ def main():
                             p["build"], f"{p['power']:.2f}", f"{p['power_stderr']:.2f}", f"{p['swing_power']:.2f}", label,
                             f"{d['mean']:.4f}", f"{d['stderr']:.4f}",
                             "" if d["stderr_pairs"] is None else f"{d['stderr_pairs']:.4f}", f"{d['lag1']:.3f}"])
-    print("| run | batches | " + " | ".join(l for _, l in DEFINITIONS) + " | lag-1 (n / f / fo / d) | SE pairs / SE (n) |")
-    print("|---|---|" + "---|" * (len(DEFINITIONS) + 2))
+    print("| run | batches | " + " | ".join(l for _, l in DEFINITIONS) +
+          " | lag-1 (n / f / fo / d) | SE pairs / SE (n) | 2nd half / 1st half - 1 (n / fo) |")
+    print("|---|---|" + "---|" * (len(DEFINITIONS) + 3))
     for p in points.values():
         cells = [f"{p[l]['mean']:.3f} +- {p[l]['stderr']:.3f}" for _, l in DEFINITIONS]
         lags = " / ".join(f"{p[l]['lag1']:+.2f}" for _, l in DEFINITIONS)
         sp = p["normal"]["stderr_pairs"]
         print(f"| {p['name']} | {p['batches']} | " + " | ".join(cells) + f" | {lags} | "
-              + ("" if sp is None else f"{sp / p['normal']['stderr']:.2f}") + " |")
+              + ("" if sp is None else f"{sp / p['normal']['stderr']:.2f}") + " | "
+              + " / ".join(f"{100 * p[l]['drift']:+.1f} +- {100 * (p[l]['drift_stderr'] or 0):.1f} %" for l in ("normal", "full_once"))
+              + " |")
     # Pooled autocorrelation: the mean lag-1 over the tumbling runs, per definition, against the
     # -1/n an uncorrelated series of n batches gives on average, and the spread the mean has then.
     pooled = {}
