@@ -16,6 +16,12 @@ option(MILLOPT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSaniti
 option(MILLOPT_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(MILLOPT_BUILD_BENCH "Build the Google Benchmark programs in bench/" ON)
 option(MILLOPT_FUZZ "Build the libFuzzer loader target (clang; see scripts/fuzz)" OFF)
+# Unity build: each target's sources compiled in batches, so that a batch instantiates the engine's
+# and the libraries' templates once instead of once a file: a fresh Release build took 478 s of CPU
+# against 965 s file by file (2026-12-18). A rebuild after an edit recompiles the edited file's whole
+# batch, so it is off by default for development; scripts/setup and the sanitizer preset turn it on.
+option(MILLOPT_UNITY_BUILD "Compile each target's sources in batches (faster fresh builds, slower rebuilds)" OFF)
+set(CMAKE_UNITY_BUILD ${MILLOPT_UNITY_BUILD})
 
 # A missing dependency is a configure error naming the Debian package that provides it.
 macro(millopt_require package debian_package)

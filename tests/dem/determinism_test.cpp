@@ -17,12 +17,12 @@ struct BedResult {
   double mean_height;
 };
 
-constexpr double box = 0.13;  // [m]
+constexpr double bed_box = 0.13;  // [m]
 
 // `steps` steps of the bed `p` in the box on `threads` threads; returns the touching pairs.
 std::size_t run_bed(Particles& p, int threads, long steps) {
   const ContactParams c = make_contact_params(testing::table1_material(), testing::table1_material(), 0.8, 1.0);
-  PlaneWalls walls(testing::box_walls(box), c, p.size());
+  PlaneWalls walls(testing::box_walls(bed_box), c, p.size());
   NullImpactSink sink;
   EngineSettings s;
   s.time_step = 4e-6;  // the linear law at Table 1 stiffness is unstable in a dense bed at 1e-5
@@ -33,7 +33,7 @@ std::size_t run_bed(Particles& p, int threads, long steps) {
 }
 
 BedResult settle(int threads) {
-  Particles p = testing::random_bed(500, box, 21);
+  Particles p = testing::random_bed(500, bed_box, 21);
   run_bed(p, threads, 75000);  // 0.3 s: fallen and settled
   BedResult r{std::vector<double>(p.size()), std::vector<double>(p.size()), std::vector<double>(p.size()), 0};
   for (std::size_t i = 0; i < p.size(); ++i) {
@@ -65,7 +65,7 @@ TEST(Determinism, OneAndTwoThreadsGiveTheSameBed) {
 // halos span several ranges. The forces on every ball must equal the one-thread forces up to
 // the rounding of a different summation order.
 TEST(ThreadRanges, AnyThreadCountGivesTheSameForces) {
-  Particles packed = testing::random_bed(500, box, 21);
+  Particles packed = testing::random_bed(500, bed_box, 21);
   run_bed(packed, 1, 75000);  // 0.3 s: fallen into a bed, most balls touching
   std::vector<std::array<double, 6>> reference;  // force and torque in caller-id order, 1 thread
   for (int threads : {1, 2, 3, 4, 7}) {

@@ -57,17 +57,17 @@ Loss impact_loss(const ContactParams& c, double dt, bool wall, double angle) {
           engine.take_normal_dissipation() + boundary.take_normal_dissipation()};
 }
 
-struct Case {
+struct DissipationCase {
   bool hertz;
   bool wall;
   double angle;  // [rad] from the normal
   bool single = false;  // the law in single precision
 };
 
-class Dissipation : public ::testing::TestWithParam<Case> {};
+class Dissipation : public ::testing::TestWithParam<DissipationCase> {};
 
 TEST_P(Dissipation, TallyMatchesTheKineticEnergyLost) {
-  const Case k = GetParam();
+  const DissipationCase k = GetParam();
   const double zeta = 0.5;
   const ContactParams c = make_contact_params(table1_material(), table1_material(), 0.4, zeta);
   // Contact time scale: the linear law's undamped half period, ~45 us for 15 mm balls.
@@ -87,7 +87,7 @@ TEST_P(Dissipation, TallyMatchesTheKineticEnergyLost) {
 // (restitution.h), m* the reduced mass (the ball's against a wall), v_n the normal approach speed:
 // friction and the tangential spring take their share on top and leave the normal part alone.
 TEST_P(Dissipation, NormalPartIsWhatTheRestitutionTakes) {
-  const Case k = GetParam();
+  const DissipationCase k = GetParam();
   if (k.single) GTEST_SKIP() << "the double law's figures; single precision is compared to them above";
   const double zeta = 0.5;
   const ContactParams c = make_contact_params(table1_material(), table1_material(), 0.4, zeta);
@@ -105,10 +105,10 @@ TEST_P(Dissipation, NormalPartIsWhatTheRestitutionTakes) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Impacts, Dissipation,
-                         ::testing::Values(Case{false, false, 0.0}, Case{false, true, 0.0}, Case{false, false, 0.8},
-                                           Case{false, true, 0.8}, Case{true, false, 0.0}, Case{true, true, 0.8},
-                                           Case{false, false, 0.8, true}, Case{true, true, 0.8, true}),
-                         [](const ::testing::TestParamInfo<Case>& i) {
+                         ::testing::Values(DissipationCase{false, false, 0.0}, DissipationCase{false, true, 0.0}, DissipationCase{false, false, 0.8},
+                                           DissipationCase{false, true, 0.8}, DissipationCase{true, false, 0.0}, DissipationCase{true, true, 0.8},
+                                           DissipationCase{false, false, 0.8, true}, DissipationCase{true, true, 0.8, true}),
+                         [](const ::testing::TestParamInfo<DissipationCase>& i) {
                            return std::string(i.param.hertz ? "hertz_" : "voigt_") + (i.param.wall ? "wall_" : "pair_") +
                                   (i.param.angle > 0 ? "oblique" : "head_on") + (i.param.single ? "_single" : "");
                          });

@@ -23,7 +23,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::vector<std::pair<std::string, mill::MillScene>> shipped_scenes() {
+std::vector<std::pair<std::string, mill::MillScene>> shipped_scene_documents() {
   std::vector<std::pair<std::string, mill::MillScene>> out;
   std::vector<fs::path> files;
   for (const auto& e : fs::recursive_directory_iterator(MILLOPT_STUDIES_DIR))
@@ -58,7 +58,7 @@ std::vector<std::pair<std::string, mill::MillScene>> shipped_scenes() {
 }
 
 TEST(SceneRoundTrip, ShippedScenesReadBackFromTheirFileUnchanged) {
-  const auto scenes = shipped_scenes();
+  const auto scenes = shipped_scene_documents();
   ASSERT_GE(scenes.size(), 30u);
   int rocking = 0, slices = 0, fins = 0;
   for (const auto& [name, s] : scenes) {
@@ -123,7 +123,7 @@ TEST(SceneRoundTrip, FieldsAwayFromTheirDefaultsReadBack) {
 }
 
 TEST(SceneRoundTrip, ShippedScenesCrossTheWireBitForBit) {
-  for (auto [name, s] : shipped_scenes()) {
+  for (auto [name, s] : shipped_scene_documents()) {
     s.run.batch_revolutions = 0.3;  // not a scene key, but a task carries it
     s.pot.periodic = s.run.periodic_slice > 0;
     const mill::MillScene back = io::scene_from_wire(nlohmann::json::parse(io::scene_wire_json(s).dump()));
