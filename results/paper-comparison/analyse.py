@@ -60,6 +60,7 @@ def load(runs):
         # each other, two batches merged.
         merge = 2 if name.startswith("rocking") else 1
         p["batches"] = len(s["batches"]) // merge
+        p["batches_per_revolution"] = s["scene"]["run"].get("batches_per_revolution", 1)
         for key, label in DEFINITIONS:
             x = merged([b[key] for b in s["batches"]], merge)
             pairs = merged(x, 2)
@@ -80,17 +81,24 @@ def ratio(a, b):
 
 
 COMPARISONS = [  # finding, (point, reference point), what the paper shows
-    ("F1 rocking / tumbling, 0.8 Nc (whole pot, 20 mm fins)", "rocking-0.8Nc-whole", "tumbling-0.8Nc-whole",
+    ("F1 rocking / tumbling, 0.8 Nc (whole pot, 20 mm fins)", "rocking-0.8Nc-whole", "tumbling-0.8Nc-whole-k3",
      "about equal (same Kp at 0.8 Nc, one Kp-E_W line)"),
     ("F2 fin 5 mm / fin 10 mm, 0.8 Nc (slice, end correction)", "fin05-0.8Nc-slice120-ec", "fin10-0.8Nc-slice120-ec",
      "> 0 (maximum near 5 mm)"),
     ("F2 fin 5 mm / fin 0 mm", "fin05-0.8Nc-slice120-ec", "fin00-0.8Nc-slice120-ec", "> 0 (fins raise E_W somewhat)"),
     ("F2 fin 5 mm / fin 20 mm", "fin05-0.8Nc-slice120-ec", "fin20-0.8Nc-slice120-ec", "> 0 (maximum near 5 mm)"),
-    ("F3 tumbling 1.0 Nc / 0.8 Nc (whole pot)", "tumbling-1.0Nc-whole", "tumbling-0.8Nc-whole", "< 0 (a drop)"),
+    ("F3 tumbling 1.0 Nc / 0.8 Nc (whole pot)", "tumbling-1.0Nc-whole", "tumbling-0.8Nc-whole-k3", "< 0 (a drop)"),
+    ("F2 seed 2: fin 5 mm / fin 10 mm", "fin05-0.8Nc-slice120-ec-seed2", "fin10-0.8Nc-slice120-ec-seed2", "> 0"),
+    ("check: seed 2 / seed 1, fin 5 mm", "fin05-0.8Nc-slice120-ec-seed2", "fin05-0.8Nc-slice120-ec", "0"),
+    ("check: seed 2 / seed 1, fin 10 mm", "fin10-0.8Nc-slice120-ec-seed2", "fin10-0.8Nc-slice120-ec", "0"),
+    ("F3 1.0 Nc after 3 warm-up revolutions / 0.8 Nc", "tumbling-1.0Nc-whole-warm3", "tumbling-0.8Nc-whole-k3", "< 0 (a drop)"),
+    ("F3 check: 1.0 Nc after 3 / after 1 warm-up revolution", "tumbling-1.0Nc-whole-warm3", "tumbling-1.0Nc-whole", "< 0 if it drifts"),
     ("F4 10 mm / 15 mm balls, equal mass, 0.8 Nc (slice 120 mm)", "balls10-0.8Nc-slice120", "tumbling-0.8Nc-slice120",
      "> 0 (smaller balls, larger E_W)"),
-    ("check: slice 120 mm / whole pot, 15 mm, 0.8 Nc", "tumbling-0.8Nc-slice120", "tumbling-0.8Nc-whole", "0"),
-    ("check: end-corrected slice / whole pot, 20 mm fins", "fin20-0.8Nc-slice120-ec", "tumbling-0.8Nc-whole", "0"),
+    ("check: slice 120 mm / whole pot, 15 mm, 0.8 Nc", "tumbling-0.8Nc-slice120", "tumbling-0.8Nc-whole-k3", "0"),
+    ("check: end-corrected slice / whole pot, 20 mm fins", "fin20-0.8Nc-slice120-ec", "tumbling-0.8Nc-whole-k3", "0"),
+    ("check: quarter-revolution batches / fin-period batches, same scene (2 against 3 revolutions)", "tumbling-0.8Nc-whole",
+     "tumbling-0.8Nc-whole-k3", "0"),
 ]
 
 
@@ -119,20 +127,21 @@ def main():
               + ("" if sp is None else f"{sp / p['normal']['stderr']:.2f}") + " | "
               + " / ".join(f"{100 * p[l]['drift']:+.1f} +- {100 * (p[l]['drift_stderr'] or 0):.1f} %" for l in ("normal", "full_once"))
               + " |")
-    # Pooled autocorrelation: the mean lag-1 over the tumbling runs, per definition, against the
+    # Pooled autocorrelation: the mean lag-1 over the tumbling runs in fin-period batches (3 a
+    # revolution, 3 fins), per definition, against the
     # -1/n an uncorrelated series of n batches gives on average, and the spread the mean has then.
     pooled = {}
     for _, l in DEFINITIONS:
-        rs = [(p[l]["lag1"], p["batches"]) for p in points.values() if not p["name"].startswith("rocking")]
+        fp = [p for p in points.values() if not p["name"].startswith("rocking") and p["batches_per_revolution"] == 3]
+        rs = [(p[l]["lag1"], p["batches"]) for p in fp]
         if rs:
             expected = mean([-1 / n for _, n in rs])
             spread = math.sqrt(sum(1 / n for _, n in rs)) / len(rs)  # sd of a lag-1 estimate ~ 1/sqrt(n)
-            ratios = [p[l]["stderr_pairs"] / p[l]["stderr"] for p in points.values()
-                      if not p["name"].startswith("rocking") and p[l]["stderr_pairs"]]
+            ratios = [p[l]["stderr_pairs"] / p[l]["stderr"] for p in fp if p[l]["stderr_pairs"]]
             pooled[l] = {"mean_lag1": mean([r for r, _ in rs]), "expected_if_uncorrelated": expected,
                          "sd_of_mean_if_uncorrelated": spread, "runs": len(rs),
                          "mean_stderr_ratio_pairs_over_all": mean(ratios) if ratios else None}
-    print("\npooled lag-1 over tumbling runs:", json.dumps(pooled, indent=1))
+    print("\npooled lag-1 over the tumbling runs in fin-period batches:", json.dumps(pooled, indent=1))
     findings = []
     print("\n| comparison | paper | " + " | ".join(l for _, l in DEFINITIONS) + " |")
     print("|---|---|" + "---|" * len(DEFINITIONS))
