@@ -92,7 +92,14 @@ COMPARISONS = [  # finding, (point, reference point), what the paper shows
     ("check: seed 2 / seed 1, fin 5 mm", "fin05-0.8Nc-slice120-ec-seed2", "fin05-0.8Nc-slice120-ec", "0"),
     ("check: seed 2 / seed 1, fin 10 mm", "fin10-0.8Nc-slice120-ec-seed2", "fin10-0.8Nc-slice120-ec", "0"),
     ("F3 1.0 Nc after 3 warm-up revolutions / 0.8 Nc", "tumbling-1.0Nc-whole-warm3", "tumbling-0.8Nc-whole-k3", "< 0 (a drop)"),
+    ("F3 1.0 Nc / 0.8 Nc, both after 3 warm-up revolutions (0.8 Nc: slice 120 mm)", "tumbling-1.0Nc-whole-warm3",
+     "tumbling-0.8Nc-slice120-warm3", "< 0 (a drop)"),
+    ("check: 0.8 Nc after 3 / after 1 warm-up revolution (slice)", "tumbling-0.8Nc-slice120-warm3", "tumbling-0.8Nc-slice120",
+     "0 if stationary"),
     ("F3 check: 1.0 Nc after 3 / after 1 warm-up revolution", "tumbling-1.0Nc-whole-warm3", "tumbling-1.0Nc-whole", "< 0 if it drifts"),
+    ("time step: auto/2 / auto (slice, 15 mm, 0.8 Nc)", "tumbling-0.8Nc-slice120-dt2", "tumbling-0.8Nc-slice120", "0"),
+    ("time step: auto/4 / auto", "tumbling-0.8Nc-slice120-dt4", "tumbling-0.8Nc-slice120", "0"),
+    ("time step: auto/4 / auto/2", "tumbling-0.8Nc-slice120-dt4", "tumbling-0.8Nc-slice120-dt2", "0"),
     ("F4 10 mm / 15 mm balls, equal mass, 0.8 Nc (slice 120 mm)", "balls10-0.8Nc-slice120", "tumbling-0.8Nc-slice120",
      "> 0 (smaller balls, larger E_W)"),
     ("check: slice 120 mm / whole pot, 15 mm, 0.8 Nc", "tumbling-0.8Nc-slice120", "tumbling-0.8Nc-whole-k3", "0"),
@@ -156,6 +163,22 @@ def main():
             cells.append(f"{100 * d:+.1f} +- {100 * e:.1f} % ({d / e:+.1f} se)")
         findings.append(row)
         print(f"| {what} | {paper} | " + " | ".join(cells) + " |")
+    # Where each definition's energy comes from: the share of each contact kind in E_W, from
+    # summary.json's impact_energy_by_kind (the run's own definition): the *-fullonce runs give
+    # full_once's split, their seed-1 twins (run.impact_speed normal) the normal one.
+    print("\n| fins | definition | ball-ball | ball-wall | ball-fin | E_W of the run |")
+    print("|---|---|---|---|---|---|")
+    for fins in ("fin00", "fin05", "fin10"):
+        for suffix, label in (("", "normal"), ("-fullonce", "full_once")):
+            name = f"{fins}-0.8Nc-slice120-ec{suffix}"
+            path = os.path.join(runs, name, "summary.json")
+            if not os.path.exists(path):
+                continue
+            s = json.load(open(path))
+            k = s["impact_energy_by_kind"]
+            total = sum(k.values())
+            print(f"| {fins} | {label} | {k['ball_ball'] / total:.3f} | {k['ball_wall'] / total:.3f} | "
+                  f"{k['ball_fin'] / total:.3f} | {s['specific_impact_energy']:.2f} |")
     json.dump({"pooled_lag1": pooled, "findings": findings,
                "points": {k: {kk: vv for kk, vv in v.items()} for k, v in points.items()}},
               open(os.path.join(HERE, "findings.json"), "w"), indent=1)
