@@ -25,6 +25,10 @@ add_library(millopt_mill
   mill/pot_slice.cpp
   mill/stability.cpp)
 target_link_libraries(millopt_mill PUBLIC millopt_dem)
+# The DEM kernel's translation units (the engine is instantiated in mill_run.cpp) stay out of a
+# unity build's batches, so that its code is compiled exactly as file by file: a larger unit
+# changes gcc's inlining budgets, and the kernel's speed is measured, not assumed.
+set_source_files_properties(dem/neighbor_list.cpp mill/mill_run.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 
 # What a study is: the design space, objectives, fidelities, settings and the typed record of one
 # evaluation. No JSON, no files.
