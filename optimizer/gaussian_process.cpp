@@ -1,5 +1,6 @@
 #include "gaussian_process.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <nlopt.hpp>
@@ -26,21 +27,46 @@ void scaled_distances(const Eigen::VectorXd& a, const Eigen::VectorXd& b, const 
   shared = std::sqrt(std::max(0.0, s - sk));
 }
 
+// The kernel at inputs already warped.
 double kernel(const GpHyperparameters& h, const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
   double r, rs;
   scaled_distances(a, b, h.length_scales, h.shared_without, r, rs);
   return h.signal_variance * matern52(r) + (h.shared_without >= 0 ? h.shared_variance * matern52(rs) : 0.0);
 }
 
-// Hyperparameters from theta = (log l, log signal variance, log noise variance[, log shared]).
-GpHyperparameters from_theta(const Eigen::VectorXd& theta, int shared_without) {
-  const long d = theta.size() - (shared_without >= 0 ? 3 : 2);
+// Inputs are kept off 0 and 1 by this much before warping, where the derivatives in ln a, ln b
+// are singular (as BoTorch does).
+constexpr double warp_eps = 1e-7;
+
+// Kumaraswamy CDF w = 1 - (1 - x^a)^b, and its derivatives in ln a and ln b.
+double kumaraswamy(double x, double a, double b, double* d_log_a = nullptr, double* d_log_b = nullptr) {
+  x = warp_eps + (1 - 2 * warp_eps) * std::clamp(x, 0.0, 1.0);
+  const double p = std::pow(x, a), q = 1 - p, qb = std::pow(q, b);
+  if (d_log_a) *d_log_a = a * b * (qb / q) * p * std::log(x);
+  if (d_log_b) *d_log_b = -b * qb * std::log(q);
+  return 1 - qb;
+}
+
+int base_parameters(long d, int shared_without) { return static_cast<int>(d) + (shared_without >= 0 ? 3 : 2); }
+
+// Hyperparameters from theta = (log l, log signal variance, log noise variance[, log shared]
+// [, log a, log b of each input but shared_without]).
+GpHyperparameters from_theta(const Eigen::VectorXd& theta, long d, int shared_without) {
   GpHyperparameters h;
   h.length_scales = theta.head(d).array().exp().matrix();
   h.signal_variance = std::exp(theta(d));
   h.noise_variance = std::exp(theta(d + 1));
   h.shared_without = shared_without;
   if (shared_without >= 0) h.shared_variance = std::exp(theta(d + 2));
+  long k = base_parameters(d, shared_without);
+  if (theta.size() > k) {
+    h.warp_a = h.warp_b = Eigen::VectorXd::Ones(d);
+    for (long j = 0; j < d; ++j) {
+      if (j == shared_without) continue;
+      h.warp_a(j) = std::exp(theta(k++));
+      h.warp_b(j) = std::exp(theta(k++));
+    }
+  }
   return h;
 }
 
@@ -48,11 +74,33 @@ GpHyperparameters from_theta(const Eigen::VectorXd& theta, int shared_without) {
 
 double matern52(double r) { return (1.0 + sqrt5 * r + 5.0 / 3.0 * r * r) * std::exp(-sqrt5 * r); }
 
-double gp_log_marginal_likelihood(const Eigen::MatrixXd& X, const Eigen::VectorXd& y, const Eigen::VectorXd& noise,
-                                  const Eigen::VectorXd& theta, Eigen::VectorXd* gradient, int shared_without) {
-  const long n = X.rows(), d = X.cols();
-  const GpHyperparameters h = from_theta(theta, shared_without);
+Eigen::VectorXd warp_inputs(const GpHyperparameters& h, const Eigen::VectorXd& x) {
+  if (h.warp_a.size() == 0) return x;
+  Eigen::VectorXd w = x;
+  for (long j = 0; j < x.size(); ++j)
+    if (j != h.shared_without) w(j) = kumaraswamy(x(j), h.warp_a(j), h.warp_b(j));
+  return w;
+}
+
+double gp_log_marginal_likelihood(const Eigen::MatrixXd& X0, const Eigen::VectorXd& y, const Eigen::VectorXd& noise,
+                                  const Eigen::VectorXd& theta, Eigen::VectorXd* gradient, int shared_without, bool warp) {
+  const long n = X0.rows(), d = X0.cols();
+  const int base = base_parameters(d, shared_without);
+  const GpHyperparameters h = from_theta(theta.head(warp ? theta.size() : base), d, shared_without);
   const bool shared = shared_without >= 0;
+  // The warped inputs, and their derivatives in each warping parameter (column k - base).
+  Eigen::MatrixXd X = X0, dW;
+  std::vector<long> warp_input;  // the input of each warping parameter
+  if (warp) {
+    dW.setZero(n, theta.size() - base);
+    for (long j = 0, k = 0; j < d; ++j) {
+      if (j == shared_without) continue;
+      for (long i = 0; i < n; ++i) X(i, j) = kumaraswamy(X0(i, j), h.warp_a(j), h.warp_b(j), &dW(i, k), &dW(i, k + 1));
+      warp_input.push_back(j);
+      warp_input.push_back(j);
+      k += 2;
+    }
+  }
   Eigen::MatrixXd K(n, n), R1(n, n), R2(n, n), D1(n, n), D2(n, n);
   for (long a = 0; a < n; ++a)
     for (long b = 0; b <= a; ++b) {
@@ -82,6 +130,13 @@ double gp_log_marginal_likelihood(const Eigen::MatrixXd& X, const Eigen::VectorX
           const double dk = h.signal_variance * D1(a, b) + (j == shared_without ? 0.0 : h.shared_variance * D2(a, b));
           (*gradient)(j) += 0.5 * W(a, b) * dk * u * u;
         }
+        // Warping: dK/du_j = -dk u_j, du_j = (dw_a - dw_b) / l_j.
+        for (long k = 0; k < static_cast<long>(warp_input.size()); ++k) {
+          const long j = warp_input[k];
+          const double u = (X(a, j) - X(b, j)) / h.length_scales(j);
+          const double dk = h.signal_variance * D1(a, b) + h.shared_variance * D2(a, b);
+          (*gradient)(base + k) -= 0.5 * W(a, b) * dk * u * (dW(a, k) - dW(b, k)) / h.length_scales(j);
+        }
         (*gradient)(d) += 0.5 * W(a, b) * h.signal_variance * R1(a, b);
         if (shared) (*gradient)(d + 2) += 0.5 * W(a, b) * h.shared_variance * R2(a, b);
       }
@@ -99,6 +154,8 @@ GaussianProcess::GaussianProcess(Eigen::MatrixXd X, Eigen::VectorXd y, Eigen::Ve
   offset_ = y_.mean();
   const double var = n > 1 ? (y_.array() - offset_).square().sum() / static_cast<double>(n - 1) : 0.0;
   scale_ = var > 0 ? std::sqrt(var) : 1.0;
+  Xw_ = X_;
+  for (long i = 0; i < n; ++i) Xw_.row(i) = warp_inputs(h_, X_.row(i).transpose()).transpose();
   condition();
 }
 
@@ -106,7 +163,7 @@ void GaussianProcess::condition() {
   const long n = X_.rows();
   Eigen::MatrixXd K(n, n);
   for (long a = 0; a < n; ++a)
-    for (long b = 0; b <= a; ++b) K(a, b) = K(b, a) = prior(X_.row(a), X_.row(b));
+    for (long b = 0; b <= a; ++b) K(a, b) = K(b, a) = kernel(h_, Xw_.row(a), Xw_.row(b));
   K.diagonal().array() += noise_.array() / (scale_ * scale_) + h_.noise_variance + jitter;
   llt_.compute(K);
   if (llt_.info() != Eigen::Success) throw std::runtime_error("GaussianProcess: covariance not positive definite");
@@ -116,11 +173,14 @@ void GaussianProcess::condition() {
   lml_ = -0.5 * ys.dot(alpha_) - 0.5 * log_det - 0.5 * static_cast<double>(n) * std::log(2 * M_PI);
 }
 
-double GaussianProcess::prior(const Eigen::VectorXd& a, const Eigen::VectorXd& b) const { return kernel(h_, a, b); }
+double GaussianProcess::prior(const Eigen::VectorXd& a, const Eigen::VectorXd& b) const {
+  return kernel(h_, warp_inputs(h_, a), warp_inputs(h_, b));
+}
 
 Eigen::VectorXd GaussianProcess::prior_column(const Eigen::VectorXd& x) const {
+  const Eigen::VectorXd w = warp_inputs(h_, x);
   Eigen::VectorXd k(X_.rows());
-  for (long i = 0; i < X_.rows(); ++i) k(i) = prior(x, X_.row(i));
+  for (long i = 0; i < X_.rows(); ++i) k(i) = kernel(h_, w, Xw_.row(i));
   return k;
 }
 
@@ -170,6 +230,8 @@ GaussianProcess GaussianProcess::with_observation(const Eigen::VectorXd& x, doub
   GaussianProcess g = *this;
   g.X_.conservativeResize(X_.rows() + 1, Eigen::NoChange);
   g.X_.row(X_.rows()) = x.transpose();
+  g.Xw_.conservativeResize(Xw_.rows() + 1, Eigen::NoChange);
+  g.Xw_.row(Xw_.rows()) = warp_inputs(h_, x).transpose();
   g.y_.conservativeResize(y_.size() + 1);
   g.y_(y_.size()) = y;
   g.noise_.conservativeResize(noise_.size() + 1);
@@ -189,8 +251,13 @@ GpHyperparameters GaussianProcess::fit(const Eigen::MatrixXd& X, const Eigen::Ve
   const Eigen::VectorXd ns = known_noise / (scale * scale);
 
   const bool shared = s.shared_without >= 0;
-  const long p = d + (shared ? 3 : 2);
-  std::vector<double> lower(p), upper(p);
+  const long base = base_parameters(d, s.shared_without);
+  const long np = base + (s.warp ? 2 * (d - (shared ? 1 : 0)) : 0);
+  std::vector<double> lower(np), upper(np);
+  for (long k = base; k < np; ++k) {
+    lower[k] = -std::log(s.max_warp);
+    upper[k] = std::log(s.max_warp);
+  }
   for (long j = 0; j < d; ++j) {
     lower[j] = std::log(s.min_length_scale);
     upper[j] = std::log(j == s.shared_without ? s.max_discrete_length_scale : s.max_length_scale);
@@ -208,19 +275,29 @@ GpHyperparameters GaussianProcess::fit(const Eigen::MatrixXd& X, const Eigen::Ve
     const Eigen::MatrixXd* X;
     const Eigen::VectorXd *y, *noise;
     int shared_without;
-    long d;
+    long d, base;
     double prior_mean, prior_sd;
-  } data{&X, &ys, &ns, s.shared_without, d, s.log_length_scale_prior_mean, s.log_length_scale_prior_sd};
+    bool warp;
+    double warp_prior_sd;
+  } data{&X, &ys, &ns, s.shared_without, d, base, s.log_length_scale_prior_mean, s.log_length_scale_prior_sd, s.warp,
+         s.warp_prior_sd};
   const auto objective = [](const std::vector<double>& t, std::vector<double>& grad, void* p) {
     const Data& dd = *static_cast<Data*>(p);
     const Eigen::VectorXd theta = Eigen::Map<const Eigen::VectorXd>(t.data(), static_cast<long>(t.size()));
     Eigen::VectorXd g;
-    double v = gp_log_marginal_likelihood(*dd.X, *dd.y, *dd.noise, theta, grad.empty() ? nullptr : &g, dd.shared_without);
+    double v =
+        gp_log_marginal_likelihood(*dd.X, *dd.y, *dd.noise, theta, grad.empty() ? nullptr : &g, dd.shared_without, dd.warp);
     if (dd.prior_sd > 0 && std::isfinite(v))  // the length scales' prior: a MAP fit
       for (long j = 0; j < dd.d; ++j) {
         const double z = (theta(j) - dd.prior_mean) / dd.prior_sd;
         v -= 0.5 * z * z;
         if (!grad.empty()) g(j) -= z / dd.prior_sd;
+      }
+    if (dd.warp && dd.warp_prior_sd > 0 && std::isfinite(v))  // the warping's prior, centred on the identity
+      for (long k = dd.base; k < theta.size(); ++k) {
+        const double z = theta(k) / dd.warp_prior_sd;
+        v -= 0.5 * z * z;
+        if (!grad.empty()) g(k) -= z / dd.warp_prior_sd;
       }
     if (!grad.empty()) {
       for (std::size_t k = 0; k < grad.size(); ++k) grad[k] = std::isfinite(v) ? g(static_cast<long>(k)) : 0.0;
@@ -233,16 +310,19 @@ GpHyperparameters GaussianProcess::fit(const Eigen::MatrixXd& X, const Eigen::Ve
   std::vector<double> best_theta;
   double best = -std::numeric_limits<double>::infinity();
   for (int start = 0; start <= s.restarts; ++start) {
-    std::vector<double> t(p);
+    std::vector<double> t(np);
     if (start == 0) {  // the default: a third of the cube, unit signal (split when shared), small noise
       for (long j = 0; j < d; ++j) t[j] = std::log(0.3);
       t[d] = shared ? std::log(0.5) : 0.0;
       t[d + 1] = std::log(1e-2);
       if (shared) t[d + 2] = std::log(0.5);
+      for (long k = base; k < np; ++k) t[k] = 0.0;  // the identity
     } else {
-      for (long j = 0; j < p; ++j) t[j] = lower[j] + u(rng) * (upper[j] - lower[j]);
+      for (long j = 0; j < base; ++j) t[j] = lower[j] + u(rng) * (upper[j] - lower[j]);
+      // The warping's start within its prior's sd of the identity, not anywhere in its bounds.
+      for (long k = base; k < np; ++k) t[k] = s.warp_prior_sd * (2 * u(rng) - 1);
     }
-    nlopt::opt opt(nlopt::LD_LBFGS, static_cast<unsigned>(p));
+    nlopt::opt opt(nlopt::LD_LBFGS, static_cast<unsigned>(np));
     opt.set_lower_bounds(lower);
     opt.set_upper_bounds(upper);
     opt.set_max_objective(objective, &data);
@@ -253,8 +333,8 @@ GpHyperparameters GaussianProcess::fit(const Eigen::MatrixXd& X, const Eigen::Ve
       opt.optimize(t, v);
     } catch (const std::exception&) {
       // roundoff_limited and friends: t holds the last point, whose value is evaluated below.
-      Eigen::Map<const Eigen::VectorXd> theta(t.data(), p);
-      v = gp_log_marginal_likelihood(X, ys, ns, theta, nullptr, s.shared_without);
+      Eigen::Map<const Eigen::VectorXd> theta(t.data(), np);
+      v = gp_log_marginal_likelihood(X, ys, ns, theta, nullptr, s.shared_without, s.warp);
     }
     if (std::isfinite(v) && v > best) {
       best = v;
@@ -262,7 +342,7 @@ GpHyperparameters GaussianProcess::fit(const Eigen::MatrixXd& X, const Eigen::Ve
     }
   }
   if (best_theta.empty()) throw std::runtime_error("GaussianProcess::fit: no start gave a finite likelihood");
-  return from_theta(Eigen::Map<const Eigen::VectorXd>(best_theta.data(), p), s.shared_without);
+  return from_theta(Eigen::Map<const Eigen::VectorXd>(best_theta.data(), np), d, s.shared_without);
 }
 
 }  // namespace millopt::optimizer

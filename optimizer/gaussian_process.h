@@ -21,6 +21,14 @@
 // itself uncertain by about 70 %, so the fitted term keeps a record whose batches happened to
 // agree from being taken as exact.
 //
+// Input warping (Snoek et al. 2014, "Input warping for Bayesian optimization of non-stationary
+// functions"): each continuous input passes through a Kumaraswamy CDF w = 1 - (1 - x^a)^b before
+// the kernel, a and b fitted with the other hyperparameters under a log-normal prior centred on
+// the identity. One length scale per input over the whole space is otherwise set by the largest
+// effect: on the refined DEM grid (results/surrogate-grid-refined) it was 0.63 of the fin range,
+// set by the 3-9 mm fins, and smoothed away the optimum's dip at 1.5 mm. A warping that stretches
+// one end of a range gives it a shorter effective length scale there.
+//
 // The outputs are standardised (zero mean, unit variance) before fitting; predictions are in the
 // original units. Hyperparameters maximise the log marginal likelihood plus a log-normal prior on
 // the length scales (GpFitSettings), multi-start, with NLopt's L-BFGS on the analytic gradient.
@@ -37,7 +45,14 @@ struct GpHyperparameters {
   // scales: the part of the response that every ball size shares (see the kernel above).
   int shared_without = -1;
   double shared_variance = 0.0;
+  // Input warping (Snoek et al. 2014): the kernel sees w_j(x_j) = 1 - (1 - x^a_j)^b_j, a
+  // Kumaraswamy CDF, instead of x_j. Empty: no warping; else one (a, b) per input, (1, 1) the
+  // identity (and always so along the discrete input).
+  Eigen::VectorXd warp_a, warp_b;
 };
+
+// The warped inputs the kernel sees (x itself without warping).
+Eigen::VectorXd warp_inputs(const GpHyperparameters& h, const Eigen::VectorXd& x);
 
 struct GpFitSettings {
   int shared_without = -1;       // the discrete input the shared component leaves out (-1: none)
@@ -60,6 +75,11 @@ struct GpFitSettings {
   // The prior is about as strong as BoTorch's former Gamma(3, 6) (mean 0.5); data that keep
   // showing a long length scale still get one (tests/optimizer/gaussian_process_test.cpp).
   double log_length_scale_prior_mean = -0.6931471805599453, log_length_scale_prior_sd = 0.5;
+  // Input warping fitted with the other hyperparameters, on every input but the discrete one:
+  // ln a and ln b within +-ln(max_warp), each with a normal prior of sd warp_prior_sd centred
+  // on the identity (BoTorch's Warp: log-normal, variance 0.75).
+  bool warp = true;
+  double max_warp = 10.0, warp_prior_sd = 0.866;
 };
 
 struct GpPrediction {
@@ -109,7 +129,7 @@ class GaussianProcess {
   Eigen::VectorXd prior_column(const Eigen::VectorXd& x) const;
   Eigen::VectorXd total_noise_standardised() const;
 
-  Eigen::MatrixXd X_;
+  Eigen::MatrixXd X_, Xw_;  // inputs, and as the kernel sees them (warped)
   Eigen::VectorXd y_, noise_;
   GpHyperparameters h_;
   double offset_ = 0.0, scale_ = 1.0;  // standardisation
@@ -119,10 +139,12 @@ class GaussianProcess {
 };
 
 // Log marginal likelihood of standardised outputs for log-hyperparameters
-// theta = (log l_1..d, log signal variance, log noise variance[, log shared variance]), and its
-// gradient when asked. The shared variance is there when shared_without >= 0.
+// theta = (log l_1..d, log signal variance, log noise variance[, log shared variance]
+//          [, log a, log b of each input but shared_without, in order]), and its
+// gradient when asked. The shared variance is there when shared_without >= 0, the warping's
+// parameters when warp.
 double gp_log_marginal_likelihood(const Eigen::MatrixXd& X, const Eigen::VectorXd& y_standardised,
                                   const Eigen::VectorXd& noise_standardised, const Eigen::VectorXd& theta,
-                                  Eigen::VectorXd* gradient, int shared_without = -1);
+                                  Eigen::VectorXd* gradient, int shared_without = -1, bool warp = false);
 
 }  // namespace millopt::optimizer

@@ -103,6 +103,19 @@ TEST(GaussianProcess, LikelihoodGradientMatchesFiniteDifferences) {
                          gp_log_marginal_likelihood(X, y, noise, down, nullptr, shared)) / 2e-6;
       EXPECT_NEAR(g(j), fd, 1e-5 * std::max(1.0, std::abs(fd))) << "component " << j << ", shared " << shared;
     }
+    // With the inputs warped: (ln a, ln b) of each input but the shared one, away from the identity.
+    Eigen::VectorXd tw(theta.size() + (shared >= 0 ? 4 : 6));
+    tw.head(theta.size()) = theta;
+    for (long k = theta.size(); k < tw.size(); ++k) tw(k) = 0.3 * std::sin(1.7 * static_cast<double>(k));
+    gp_log_marginal_likelihood(X, y, noise, tw, &g, shared, true);
+    for (int j = 0; j < tw.size(); ++j) {
+      Eigen::VectorXd up = tw, down = tw;
+      up(j) += 1e-6;
+      down(j) -= 1e-6;
+      const double fd = (gp_log_marginal_likelihood(X, y, noise, up, nullptr, shared, true) -
+                         gp_log_marginal_likelihood(X, y, noise, down, nullptr, shared, true)) / 2e-6;
+      EXPECT_NEAR(g(j), fd, 1e-5 * std::max(1.0, std::abs(fd))) << "warped, component " << j << ", shared " << shared;
+    }
   }
 }
 
@@ -167,6 +180,40 @@ TEST(GaussianProcess, BelievedObservationKeepsTheMeanAndShrinksTheVariance) {
   const GpPrediction after = believer.predict(x);
   EXPECT_NEAR(after.mean, before.mean, 1e-3 * std::abs(before.mean));
   EXPECT_LT(after.variance, 0.05 * before.variance);
+}
+
+
+// Samples of a function smooth in a warped input, f(w(x)) = sin(2 pi w) with w the Kumaraswamy
+// CDF of a = 0.4, b = 1 (so w = x^0.4: half the variation within x < 0.18), noise 1e-4: the fit's
+// warping recovers w to within 0.08 over the range, and it predicts held-out points better than
+// the same fit without warping (one stationary length scale, which the steep part sets).
+TEST(GaussianProcess, WarpedFitRecoversAKnownWarping) {
+  const auto w_true = [](double x) { return std::pow(x, 0.4); };
+  const auto f = [&](double x) { return std::sin(2 * M_PI * w_true(x)); };
+  const int n = 30;
+  Eigen::MatrixXd X(n, 1);
+  Eigen::VectorXd y(n);
+  for (int i = 0; i < n; ++i) {
+    X(i, 0) = (i + 0.5) / n;
+    y(i) = f(X(i, 0));
+  }
+  const Eigen::VectorXd noise = Eigen::VectorXd::Constant(n, 1e-4);
+  const GpHyperparameters h = GaussianProcess::fit(X, y, noise);
+  ASSERT_EQ(h.warp_a.size(), 1);
+  for (double x : {0.02, 0.1, 0.3, 0.5, 0.7, 0.9}) {
+    const double w = warp_inputs(h, Eigen::VectorXd::Constant(1, x))(0);
+    EXPECT_NEAR(w, w_true(x), 0.08) << "at x " << x << " (a " << h.warp_a(0) << ", b " << h.warp_b(0) << ")";
+  }
+  GpFitSettings plain;
+  plain.warp = false;
+  const GaussianProcess warped(X, y, noise, h), stationary(X, y, noise, GaussianProcess::fit(X, y, noise, plain));
+  double e_warped = 0, e_stationary = 0;
+  for (int i = 0; i < 200; ++i) {
+    const Eigen::VectorXd x = Eigen::VectorXd::Constant(1, (i + 0.5) / 200);
+    e_warped += std::pow(warped.predict(x).mean - f(x(0)), 2);
+    e_stationary += std::pow(stationary.predict(x).mean - f(x(0)), 2);
+  }
+  EXPECT_LT(e_warped, 0.5 * e_stationary);
 }
 
 }  // namespace
