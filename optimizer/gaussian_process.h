@@ -78,7 +78,12 @@ struct GpFitSettings {
   // Input warping fitted with the other hyperparameters, on every input but the discrete one:
   // ln a and ln b within +-ln(max_warp), each with a normal prior of sd warp_prior_sd centred
   // on the identity (BoTorch's Warp: log-normal, variance 0.75).
-  bool warp = true;
+  // Off by default: on the refined DEM grid it lowered eqi's median regret at 64 evaluations
+  // (2.7 -> 2.3 %) but raised it at 20-60 (20: 3.9 -> 5.2 %, 90th percentile 7.2 -> 12.8 %), where
+  // the shipped studies' budgets lie, and doubled the valley's 90th percentile at 30
+  // (bench/README.md, "Input warping"): not a clear gain, and it moves the recommendations of
+  // committed runs.
+  bool warp = false;
   double max_warp = 10.0, warp_prior_sd = 0.866;
 };
 

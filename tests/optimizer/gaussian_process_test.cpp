@@ -198,7 +198,9 @@ TEST(GaussianProcess, WarpedFitRecoversAKnownWarping) {
     y(i) = f(X(i, 0));
   }
   const Eigen::VectorXd noise = Eigen::VectorXd::Constant(n, 1e-4);
-  const GpHyperparameters h = GaussianProcess::fit(X, y, noise);
+  GpFitSettings warp;
+  warp.warp = true;
+  const GpHyperparameters h = GaussianProcess::fit(X, y, noise, warp);
   ASSERT_EQ(h.warp_a.size(), 1);
   for (double x : {0.02, 0.1, 0.3, 0.5, 0.7, 0.9}) {
     const double w = warp_inputs(h, Eigen::VectorXd::Constant(1, x))(0);
