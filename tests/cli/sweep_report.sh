@@ -62,7 +62,16 @@ done
 # A sweep cut after two points: the report says so; the resumed sweep matches the full one.
 mkdir "$work/part"
 cp "$work/full/study.resolved.json" "$work/part/"
-head -n 3 "$work/full/journal.jsonl" > "$work/part/journal.jsonl"
+# Points 0 and 1 by index (the journal is in completion order), so that the resume computes 2 and 3.
+python3 - "$work/full/journal.jsonl" "$work/part/journal.jsonl" <<'PY'
+import json, sys
+lines = open(sys.argv[1]).read().splitlines()
+with open(sys.argv[2], "w") as out:
+    out.write(lines[0] + "\n")
+    for l in lines[1:]:
+        if json.loads(l)["index"] in (0, 1):
+            out.write(l + "\n")
+PY
 "$millopt" report "$work/part" > "$work/part.log" || fail "report of a partial sweep exited $?"
 grep -q PARTIAL "$work/part.log" || fail "partial sweep not reported as partial"
 grep -q 'PARTIAL RUN: 2 of 4 points' "$work/part/report.md" || fail "report.md does not say 2 of 4 points"
@@ -75,7 +84,9 @@ cmp -s "$work/a.csv" "$work/b.csv" || fail "the resumed sweep differs from the u
 sed -i -E '/"index":(0|1),/s/"build":"[^"]*"/"build":"older-build"/' "$work/part/journal.jsonl"
 grep -q '"build":"older-build"' "$work/part/journal.jsonl" || fail "the journal records no build"
 "$millopt" report "$work/part" > /dev/null || fail "report of a resumed sweep exited $?"
-grep -q 'evaluations by build older-build | 0, 1 ' "$work/part/report.md" || fail "the report does not name the older build's points"
+grep -q 'evaluations by build older-build | 0, 1 ' "$work/part/report.md" ||
+  fail "the report does not name the older build's points (report: $(grep 'by build' "$work/part/report.md" | tr '\n' ' ');" \
+       "journal: $(grep -o '"build":"[^"]*"\|"index":[0-9]*' "$work/part/journal.jsonl" | tr '\n' ' '))"
 
 # A point whose E_W lies far outside the calibration keeps what the DEM measured (E_W, power,
 # collisions) without a Kp or grinding time, and the report plots it and says why.
