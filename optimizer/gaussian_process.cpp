@@ -83,11 +83,14 @@ Eigen::VectorXd warp_inputs(const GpHyperparameters& h, const Eigen::VectorXd& x
 }
 
 double gp_log_marginal_likelihood(const Eigen::MatrixXd& X0, const Eigen::VectorXd& y, const Eigen::VectorXd& noise,
-                                  const Eigen::VectorXd& theta, Eigen::VectorXd* gradient, int shared_without, bool warp) {
+                                  const Eigen::VectorXd& theta, Eigen::VectorXd* gradient, int shared_without) {
   const long n = X0.rows(), d = X0.cols();
   const int base = base_parameters(d, shared_without);
-  const GpHyperparameters h = from_theta(theta.head(warp ? theta.size() : base), d, shared_without);
   const bool shared = shared_without >= 0;
+  const bool warp = theta.size() > base;
+  if (warp && theta.size() != base + 2 * (d - (shared ? 1 : 0)))
+    throw std::invalid_argument("gp_log_marginal_likelihood: theta holds neither no warping nor one (a, b) per input");
+  const GpHyperparameters h = from_theta(theta, d, shared_without);
   // The warped inputs, and their derivatives in each warping parameter (column k - base).
   Eigen::MatrixXd X = X0, dW;
   std::vector<long> warp_input;  // the input of each warping parameter
@@ -277,23 +280,21 @@ GpHyperparameters GaussianProcess::fit(const Eigen::MatrixXd& X, const Eigen::Ve
     int shared_without;
     long d, base;
     double prior_mean, prior_sd;
-    bool warp;
     double warp_prior_sd;
-  } data{&X, &ys, &ns, s.shared_without, d, base, s.log_length_scale_prior_mean, s.log_length_scale_prior_sd, s.warp,
-         s.warp_prior_sd};
+  } data{&X, &ys, &ns, s.shared_without, d, base, s.log_length_scale_prior_mean, s.log_length_scale_prior_sd, s.warp_prior_sd};
   const auto objective = [](const std::vector<double>& t, std::vector<double>& grad, void* p) {
     const Data& dd = *static_cast<Data*>(p);
     const Eigen::VectorXd theta = Eigen::Map<const Eigen::VectorXd>(t.data(), static_cast<long>(t.size()));
     Eigen::VectorXd g;
     double v =
-        gp_log_marginal_likelihood(*dd.X, *dd.y, *dd.noise, theta, grad.empty() ? nullptr : &g, dd.shared_without, dd.warp);
+        gp_log_marginal_likelihood(*dd.X, *dd.y, *dd.noise, theta, grad.empty() ? nullptr : &g, dd.shared_without);
     if (dd.prior_sd > 0 && std::isfinite(v))  // the length scales' prior: a MAP fit
       for (long j = 0; j < dd.d; ++j) {
         const double z = (theta(j) - dd.prior_mean) / dd.prior_sd;
         v -= 0.5 * z * z;
         if (!grad.empty()) g(j) -= z / dd.prior_sd;
       }
-    if (dd.warp && dd.warp_prior_sd > 0 && std::isfinite(v))  // the warping's prior, centred on the identity
+    if (dd.warp_prior_sd > 0 && std::isfinite(v))  // the warping's prior, centred on the identity (none: no warping)
       for (long k = dd.base; k < theta.size(); ++k) {
         const double z = theta(k) / dd.warp_prior_sd;
         v -= 0.5 * z * z;
@@ -334,7 +335,7 @@ GpHyperparameters GaussianProcess::fit(const Eigen::MatrixXd& X, const Eigen::Ve
     } catch (const std::exception&) {
       // roundoff_limited and friends: t holds the last point, whose value is evaluated below.
       Eigen::Map<const Eigen::VectorXd> theta(t.data(), np);
-      v = gp_log_marginal_likelihood(X, ys, ns, theta, nullptr, s.shared_without, s.warp);
+      v = gp_log_marginal_likelihood(X, ys, ns, theta, nullptr, s.shared_without);
     }
     if (std::isfinite(v) && v > best) {
       best = v;

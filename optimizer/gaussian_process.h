@@ -146,10 +146,10 @@ class GaussianProcess {
 // Log marginal likelihood of standardised outputs for log-hyperparameters
 // theta = (log l_1..d, log signal variance, log noise variance[, log shared variance]
 //          [, log a, log b of each input but shared_without, in order]), and its
-// gradient when asked. The shared variance is there when shared_without >= 0, the warping's
-// parameters when warp.
+// gradient when asked. The shared variance is there when shared_without >= 0; the inputs are
+// warped when theta holds the warping's parameters (its length says so).
 double gp_log_marginal_likelihood(const Eigen::MatrixXd& X, const Eigen::VectorXd& y_standardised,
                                   const Eigen::VectorXd& noise_standardised, const Eigen::VectorXd& theta,
-                                  Eigen::VectorXd* gradient, int shared_without = -1, bool warp = false);
+                                  Eigen::VectorXd* gradient, int shared_without = -1);
 
 }  // namespace millopt::optimizer

@@ -107,13 +107,13 @@ TEST(GaussianProcess, LikelihoodGradientMatchesFiniteDifferences) {
     Eigen::VectorXd tw(theta.size() + (shared >= 0 ? 4 : 6));
     tw.head(theta.size()) = theta;
     for (long k = theta.size(); k < tw.size(); ++k) tw(k) = 0.3 * std::sin(1.7 * static_cast<double>(k));
-    gp_log_marginal_likelihood(X, y, noise, tw, &g, shared, true);
+    gp_log_marginal_likelihood(X, y, noise, tw, &g, shared);
     for (int j = 0; j < tw.size(); ++j) {
       Eigen::VectorXd up = tw, down = tw;
       up(j) += 1e-6;
       down(j) -= 1e-6;
-      const double fd = (gp_log_marginal_likelihood(X, y, noise, up, nullptr, shared, true) -
-                         gp_log_marginal_likelihood(X, y, noise, down, nullptr, shared, true)) / 2e-6;
+      const double fd = (gp_log_marginal_likelihood(X, y, noise, up, nullptr, shared) -
+                         gp_log_marginal_likelihood(X, y, noise, down, nullptr, shared)) / 2e-6;
       EXPECT_NEAR(g(j), fd, 1e-5 * std::max(1.0, std::abs(fd))) << "warped, component " << j << ", shared " << shared;
     }
   }
