@@ -306,8 +306,16 @@ std::string axis_title(const json& axis, double& scale) {
   return words.at(v) + (unit == "m" ? " [mm]" : " [-]");
 }
 
+// Journaled as they finished, in an order that depends on the workers' timing: a report goes by index, so the
+// same evaluations give the same report whatever the number of workers or ranks.
+io::JournalContents journal_by_index(const std::string& dir) {
+  io::JournalContents journal = io::read_journal(dir + "/journal.jsonl");
+  std::sort(journal.records.begin(), journal.records.end(), [](const json& a, const json& b) { return a["index"] < b["index"]; });
+  return journal;
+}
+
 ReportResult sweep_report(const std::string& dir, const json& resolved, ReportDocument& doc, Figures& fig) {
-  const io::JournalContents journal = io::read_journal(dir + "/journal.jsonl");
+  const io::JournalContents journal = journal_by_index(dir);
   const Records& records = journal.records;
   const study::Study st = study_of_resolved(resolved);
   const std::vector<study::Record> typed_records = typed(records, resolved, st);
@@ -416,9 +424,7 @@ ReportResult sweep_report(const std::string& dir, const json& resolved, ReportDo
 }
 
 ReportResult optimisation_report(const std::string& dir, const json& resolved, ReportDocument& doc, Figures& fig) {
-  io::JournalContents journal = io::read_journal(dir + "/journal.jsonl");
-  // Journaled as they finished (several workers): the report goes by index.
-  std::sort(journal.records.begin(), journal.records.end(), [](const json& a, const json& b) { return a["index"] < b["index"]; });
+  const io::JournalContents journal = journal_by_index(dir);
   const Records& records = journal.records;
   const study::Study st = study_of_resolved(resolved);
   const std::vector<study::Record> typed_records = typed(records, resolved, st);

@@ -87,6 +87,12 @@ grep -q '"build":"older-build"' "$work/part/journal.jsonl" || fail "the journal 
 grep -q 'evaluations by build older-build | 0, 1 ' "$work/part/report.md" ||
   fail "the report does not name the older build's points (report: $(grep 'by build' "$work/part/report.md" | tr '\n' ' ');" \
        "journal: $(grep -o '"build":"[^"]*"\|"index":[0-9]*' "$work/part/journal.jsonl" | tr '\n' ' '))"
+# The journal's order is the workers' completion order: the same records in another order give the same report.
+cp -r "$work/part" "$work/reversed"
+{ head -n 1 "$work/part/journal.jsonl"; tail -n +2 "$work/part/journal.jsonl" | tac; } > "$work/reversed/journal.jsonl"
+"$millopt" report "$work/reversed" > /dev/null || fail "report of a reordered journal exited $?"
+diff <(sed "s#$work/part#DIR#g" "$work/part/report.md") <(sed "s#$work/reversed#DIR#g" "$work/reversed/report.md") > "$work/order.diff" ||
+  fail "the journal's order changed the report: $(head -c 600 "$work/order.diff")"
 
 # A point whose E_W lies far outside the calibration keeps what the DEM measured (E_W, power,
 # collisions) without a Kp or grinding time, and the report plots it and says why.
