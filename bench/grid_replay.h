@@ -18,6 +18,7 @@
 #include <array>
 #include <cmath>
 #include <fstream>
+#include <functional>
 #include <limits>
 #include <map>
 #include <set>
@@ -27,6 +28,40 @@
 #include <vector>
 
 namespace millopt::bench {
+
+// Between nodes: multilinear in ln(time), or a tensor product of monotone cubics (PCHIP,
+// Fritsch and Carlson 1980, the slopes as SciPy's PchipInterpolator takes them). Multilinear
+// interpolation puts a kink at every node, and each local minimum of the replay on one: a dip
+// one node wide (the refined grid's fin 1.5 mm column) becomes a V whose vertex a smooth model
+// cannot resolve. PCHIP takes the same node values, is continuously differentiable, and invents
+// no extrema (in one dimension it stays within each cell's end values; a tensor product of such
+// passes within the node values' range), so the optimum stays the least node, now at the bottom
+// of a smooth bowl. The relative noise is always multilinear.
+enum class Interpolation { multilinear, pchip };
+
+// The monotone cubic through (x[k], y[k]) at t, in the cell [x[i], x[i+1]].
+inline double pchip(const std::vector<double>& x, const std::vector<double>& y, int i, double t) {
+  const int n = static_cast<int>(x.size());
+  const auto h = [&](int k) { return x[k + 1] - x[k]; };
+  const auto delta = [&](int k) { return (y[k + 1] - y[k]) / h(k); };
+  const auto slope = [&](int k) {
+    if (n == 2) return delta(0);
+    if (k == 0 || k == n - 1) {  // the three-point end formula, kept shape-preserving
+      const int a = k == 0 ? 0 : n - 2, b = k == 0 ? 1 : n - 3;
+      const double d = ((2 * h(a) + h(b)) * delta(a) - h(a) * delta(b)) / (h(a) + h(b));
+      if (d * delta(a) <= 0) return 0.0;
+      if (delta(a) * delta(b) <= 0 && std::abs(d) > 3 * std::abs(delta(a))) return 3 * delta(a);
+      return d;
+    }
+    const double d0 = delta(k - 1), d1 = delta(k);
+    if (d0 * d1 <= 0) return 0.0;
+    const double w1 = 2 * h(k) + h(k - 1), w2 = h(k) + 2 * h(k - 1);
+    return (w1 + w2) / (w1 / d0 + w2 / d1);
+  };
+  const double hi = h(i), s = (t - x[i]) / hi, s2 = s * s, s3 = s2 * s;
+  return (2 * s3 - 3 * s2 + 1) * y[i] + (s3 - 2 * s2 + s) * hi * slope(i) + (-2 * s3 + 3 * s2) * y[i + 1] +
+         (s3 - s2) * hi * slope(i + 1);
+}
 
 // One measured design: ball diameter, fin height, fill, speed fraction; grinding time (s) and the
 // relative standard deviation of its DEM noise.
@@ -61,9 +96,40 @@ struct Lattice {
 
   bool holds_size(double ball) const { return std::find(axes[0].begin(), axes[0].end(), ball) != axes[0].end(); }
 
+  // The time (sd false) or the relative sd at x (clamped to the grid's range).
+  double interpolate(const std::array<double, 4>& x, bool sd, Interpolation how = Interpolation::multilinear) const {
+    if (!sd && how == Interpolation::pchip) return std::exp(pchip_ln(x));
+    return multilinear(x, sd);
+  }
+
+  // ln(time) by PCHIP along fin height, then fill, then speed (each pass over the nodes of the
+  // other axes it needs).
+  double pchip_ln(const std::array<double, 4>& x) const {
+    if (std::find(axes[0].begin(), axes[0].end(), x[0]) == axes[0].end()) throw std::runtime_error("a ball size the grid does not hold");
+    std::array<double, 4> key{x[0], 0, 0, 0};
+    const std::function<double(int)> along = [&](int a) -> double {
+      if (a == 4) return std::log(value.at(key).first);
+      const auto& v = axes[a];
+      if (v.size() == 1) {
+        key[a] = v[0];
+        return along(a + 1);
+      }
+      std::vector<double> y;
+      for (double node : v) {
+        key[a] = node;
+        y.push_back(along(a + 1));
+      }
+      const double t = std::clamp(x[a], v.front(), v.back());
+      const int i = std::clamp(static_cast<int>(std::upper_bound(v.begin(), v.end(), t) - v.begin()) - 1, 0,
+                               static_cast<int>(v.size()) - 2);
+      return pchip(v, y, i, t);
+    };
+    return along(1);
+  }
+
   // ln(time) (sd false: returns the time) or the relative sd, multilinear in the cell of x (clamped
   // to the grid's range).
-  double interpolate(const std::array<double, 4>& x, bool sd) const {
+  double multilinear(const std::array<double, 4>& x, bool sd) const {
     std::array<int, 4> lo{};
     std::array<double, 4> t{};
     lo[0] = static_cast<int>(std::find(axes[0].begin(), axes[0].end(), x[0]) - axes[0].begin());
@@ -101,8 +167,9 @@ struct Lattice {
 class GridReplay {
  public:
   GridReplay() = default;
-  explicit GridReplay(const std::vector<GridNode>& coarse, const std::vector<GridNode>& refined = {})
-      : coarse_(Lattice::of(coarse)) {
+  explicit GridReplay(const std::vector<GridNode>& coarse, const std::vector<GridNode>& refined = {},
+                      Interpolation how = Interpolation::multilinear)
+      : coarse_(Lattice::of(coarse)), how_(how) {
     if (!refined.empty()) refine(refined);
   }
 
@@ -112,21 +179,57 @@ class GridReplay {
   std::size_t refined_measured() const { return measured_; }
   std::size_t coarse_size() const { return coarse_.value.size(); }
 
-  double objective(const std::array<double, 4>& x) const { return of(x).interpolate(x, false); }
+  double objective(const std::array<double, 4>& x) const {
+    if (how_ == Interpolation::pchip && in_box(x)) return coarse_.interpolate(x, false, how_) * correction_.interpolate(x, false, how_);
+    return of(x).interpolate(x, false, how_);
+  }
   double log_sd(const std::array<double, 4>& x) const { return of(x).interpolate(x, true); }
 
-  // The least node value the replay uses: a multilinear interpolant takes its minimum at a node.
+  // The least value of the replay: the least node it uses, where a multilinear interpolant or a
+  // PCHIP without a refinement takes its minimum. With a refinement, PCHIP's product of two
+  // interpolants (below) can dip a little below the nodes between them: the cells around the
+  // least node are then searched too, on a grid of 1/40 of a cell.
   double optimum() const {
     double best = std::numeric_limits<double>::infinity();
+    std::array<double, 4> at{};
+    const auto take = [&](const std::array<double, 4>& x, double v) {
+      if (v < best) {
+        best = v;
+        at = x;
+      }
+    };
     for (const auto& [x, v] : coarse_.value)
-      if (!in_box(x)) best = std::min(best, v.first);
+      if (!in_box(x)) take(x, v.first);
     if (refined_)
-      for (const auto& [x, v] : fine_.value) best = std::min(best, v.first);
+      for (const auto& [x, v] : fine_.value) take(x, v.first);
+    if (how_ != Interpolation::pchip || !refined_ || !in_box(at)) return best;
+    std::array<std::pair<double, double>, 4> range;
+    for (int a = 1; a < 4; ++a) {
+      const auto& v = fine_.axes[a];
+      const auto i = std::find(v.begin(), v.end(), at[a]) - v.begin();
+      range[a] = {v[std::max<long>(i - 1, 0)], v[std::min<long>(i + 1, static_cast<long>(v.size()) - 1)]};
+    }
+    const int steps = 80;  // two cells a side, 40 steps a cell
+    std::array<double, 4> x{at[0], 0, 0, 0};
+    for (int i = 0; i <= steps; ++i)
+      for (int j = 0; j <= steps; ++j)
+        for (int k = 0; k <= steps; ++k) {
+          x[1] = range[1].first + (range[1].second - range[1].first) * i / steps;
+          x[2] = range[2].first + (range[2].second - range[2].first) * j / steps;
+          x[3] = range[3].first + (range[3].second - range[3].first) * k / steps;
+          take(x, objective(x));
+        }
     return best;
   }
 
  private:
   Lattice coarse_, fine_;
+  // PCHIP inside the box: the coarse interpolant times a PCHIP of the fine nodes' ratios to it,
+  // which are 1 on the box's inner faces. A PCHIP of the fine nodes alone would take the faces'
+  // values from other nodes than the coarse interpolant does, and leave a step there (2.3 % on
+  // the refined DEM grid, at fin 3 mm); the ratio's interpolant is 1 all over each such face.
+  Lattice correction_;
+  Interpolation how_ = Interpolation::multilinear;
   bool refined_ = false;
   std::size_t measured_ = 0;
 
@@ -181,10 +284,13 @@ class GridReplay {
           if (face && m != measured.end())
             throw std::runtime_error("a refined design on a face of the box inside the design space would leave a step in the replay");
           if (!face && m == measured.end()) throw std::runtime_error("the refinement leaves a node of its box unmeasured");
-          nodes.push_back(face ? GridNode{x, coarse_.interpolate(x, false), coarse_.interpolate(x, true)}
+          nodes.push_back(face ? GridNode{x, coarse_.interpolate(x, false, how_), coarse_.interpolate(x, true)}
                                : GridNode{x, m->second.first, m->second.second});
         }
     fine_ = Lattice::of(nodes);
+    std::vector<GridNode> ratios;
+    for (const auto& n : nodes) ratios.push_back({n.x, n.objective / coarse_.interpolate(n.x, false, how_), 0.0});
+    correction_ = Lattice::of(ratios);
     measured_ = measured.size();
     refined_ = true;
   }

@@ -5,15 +5,16 @@
 //   - optionally a recorded DEM response (--grid FILE: a grid of measured designs with their
 //     standard errors, results/surrogate-grid/), replayed by multilinear interpolation with its
 //     measured noise; --refine FILE inserts a denser grid of one ball size around the optimum
-//     (results/surrogate-grid-refined/, bench/grid_replay.h).
+//     (results/surrogate-grid-refined/, bench/grid_replay.h); --replay pchip interpolates ln(time)
+//     between the nodes by monotone cubics instead (continuously differentiable; grid_replay.h).
 // Metric: simple regret, the true value at the recommended design over the optimum, minus 1. The
 // surrogate recommends its best posterior mean; NLopt and random search their best noisy value
 // (what the tool reported before the surrogate). Each NLopt strategy is run afresh for each
 // budget (its budget is shared between the ball sizes, so a shorter run is a different run).
 //
-//   build/bench/surrogate_bench [--seeds 20] [--grid results/surrogate-grid/grid.csv] [--refine FILE] [--csv out.csv]
+//   build/bench/surrogate_bench [--seeds 20] [--grid results/surrogate-grid/grid.csv] [--refine FILE] [--replay pchip] [--csv out.csv]
 //                               [--methods eqi,aei,nei,ei,LN_BOBYQA,LN_COBYLA,GN_DIRECT_L,random]
-//                               [--problems mill,valley,two,DEM] [--trace] [--no-timing]
+//                               [--problems mill,valley,two,narrow,DEM] [--trace] [--no-timing]
 // Beside the regret, each table gives the median regret of the best design evaluated (by its true
 // value): a perfect recommendation's, so that the search's failures are told from the answer's.
 #include <algorithm>
@@ -92,6 +93,18 @@ double two_basins(const study::Design& d) {
   const double a = std::pow(f - 0.2, 2) + std::pow(s - 0.3, 2) + std::pow(j - 0.4, 2);
   const double c = std::pow(f - 0.8, 2) + std::pow(s - 0.75, 2) + std::pow(j - 0.7, 2);
   return 1.6 - 0.5 * std::exp(-a / 0.08) - 0.6 * std::exp(-c / 0.05) + 0.1 * b * b;
+}
+
+// A narrow dip near a bound, beside a large effect (the refined DEM grid's shape,
+// results/surrogate-grid-refined): fins cost time steeply over most of their range, but a dip
+// a tenth of that range wide, at 15 % of it, is 10 % deep; the best speed and filling are
+// interior. A model with one length scale per input, set by the steep part, smooths the dip away.
+double narrow_dip(const study::Design& d) {
+  const double b = std::log(d.ball_diameter / 0.010) / std::log(3.0);
+  const double f = d.fin_height / 0.043, j = (d.fill - 0.2) / 0.25, s = (d.speed_fraction - 0.5) / 0.45;
+  const double e = (1.0 - 0.12 * (b - 0.35) * (b - 0.35)) * (1.0 - 0.9 * (j - 0.55) * (j - 0.55)) *
+                   (1.0 - 1.6 * (s - 0.7) * (s - 0.7));
+  return (1.0 + 2.0 * f * f) * (1.0 - 0.10 * std::exp(-std::pow((f - 0.15) / 0.07, 2))) / (e * e);
 }
 
 // The minimum of the true function: each ball size, DIRECT-L then BOBYQA on the others.
@@ -195,18 +208,21 @@ int main(int argc, char** argv) {
   std::string grid_file, refine_file, csv_file, method_list = "eqi,aei,nei,ei,LN_BOBYQA,LN_COBYLA,GN_DIRECT_L,random";
   std::string problem_filter;  // comma-separated prefixes of problem names (empty: all)
   bool timing = true, trace = false;
+  bench::Interpolation replay = bench::Interpolation::multilinear;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--seeds" && i + 1 < argc) seeds = std::atoi(argv[++i]);
     else if (a == "--grid" && i + 1 < argc) grid_file = argv[++i];
     else if (a == "--refine" && i + 1 < argc) refine_file = argv[++i];
+    else if (a == "--replay" && i + 1 < argc && (std::strcmp(argv[i + 1], "pchip") == 0 || std::strcmp(argv[i + 1], "multilinear") == 0))
+      replay = std::strcmp(argv[++i], "pchip") == 0 ? bench::Interpolation::pchip : bench::Interpolation::multilinear;
     else if (a == "--csv" && i + 1 < argc) csv_file = argv[++i];
     else if (a == "--methods" && i + 1 < argc) method_list = argv[++i];
     else if (a == "--no-timing") timing = false;
     else if (a == "--trace") trace = true;
     else if (a == "--problems" && i + 1 < argc) problem_filter = argv[++i];
     else {
-      std::fprintf(stderr, "usage: surrogate_bench [--seeds N] [--grid FILE] [--refine FILE] [--csv FILE] [--methods a,b,...] [--problems mill,valley,two,DEM] [--trace] [--no-timing]\n");
+      std::fprintf(stderr, "usage: surrogate_bench [--seeds N] [--grid FILE] [--refine FILE] [--replay multilinear|pchip] [--csv FILE] [--methods a,b,...] [--problems mill,valley,two,narrow,DEM] [--trace] [--no-timing]\n");
       return 2;
     }
   }
@@ -216,13 +232,14 @@ int main(int argc, char** argv) {
   const study::Study base = mill_space();
   std::vector<Problem> problems = {{"mill-like, 2 % noise", 0.02, mill_like, nullptr},
                                    {"valley, 1 % noise", 0.01, valley, nullptr},
-                                   {"two basins, 3 % noise", 0.03, two_basins, nullptr}};
+                                   {"two basins, 3 % noise", 0.03, two_basins, nullptr},
+                                   {"narrow dip, 2 % noise", 0.02, narrow_dip, nullptr}};
   bench::GridReplay grid;
   study::Study grid_space = base;
   if (!grid_file.empty()) {
     try {
       grid = bench::GridReplay(bench::read_grid_nodes(grid_file),
-                               refine_file.empty() ? std::vector<bench::GridNode>{} : bench::read_grid_nodes(refine_file));
+                               refine_file.empty() ? std::vector<bench::GridNode>{} : bench::read_grid_nodes(refine_file), replay);
     } catch (const std::exception& e) {
       std::fprintf(stderr, "surrogate_bench: %s: %s\n", (refine_file.empty() ? grid_file : refine_file).c_str(), e.what());
       return 2;
@@ -236,6 +253,7 @@ int main(int argc, char** argv) {
     };
     std::string name = "DEM grid (" + std::to_string(grid.coarse_size()) + " designs";
     if (grid.refined()) name += ", " + std::to_string(grid.refined_measured()) + " refined near the optimum";
+    if (replay == bench::Interpolation::pchip) name += ", PCHIP between nodes";
     problems.push_back({name + ")", 0, [&grid, at](const study::Design& d) { return grid.objective(at(d)); },
                         [&grid, at](const study::Design& d) { return grid.log_sd(at(d)); }});
   }

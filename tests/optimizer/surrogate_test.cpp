@@ -384,6 +384,57 @@ TEST(GridReplay, TheOptimumIsTheLeastNodeTheReplayUses) {
   EXPECT_NEAR(bench::GridReplay(coarse).optimum(), 0.1, 1e-12);
 }
 
+// PCHIP between nodes (--replay pchip): ln(time) V-shaped along the fin height (a dip one node
+// wide, as the refined DEM grid's at 1.5 mm), on unequal spacing, linear in fill and speed.
+// Reference values: SciPy 1.10's PchipInterpolator([0, 1, 2, 3.5], [2, 1, 1.5, 3]) at 0.5, 1.5,
+// 2.5 and 3.2 (an independent implementation; 1.28125 also by hand).
+TEST(GridReplay, PchipMatchesSciPyKeepsTheNodesAndSmoothsTheKinkWithoutANewMinimum) {
+  const std::vector<double> fin = {0.0, 1.0, 2.0, 3.5}, ln_at = {2.0, 1.0, 1.5, 3.0};
+  std::vector<bench::GridNode> g;
+  for (std::size_t i = 0; i < fin.size(); ++i)
+    for (double j : {0.0, 1.0})
+      for (double s : {0.0, 1.0}) g.push_back({{1.0, fin[i], j, s}, std::exp(ln_at[i] + 0.1 * j + 0.05 * s), 0.01});
+  const bench::GridReplay pchip(g, {}, bench::Interpolation::pchip), linear(g);
+  const std::vector<std::pair<double, double>> scipy = {{0.5, 1.28125}, {1.5, 1.16847826}, {2.5, 1.88937198}, {3.2, 2.62570435}};
+  for (const auto& [f, ln] : scipy)
+    EXPECT_NEAR(std::log(pchip.objective({1.0, f, 0.3, 0.6})), ln + 0.03 + 0.03, 1e-8) << "fin " << f;
+  for (std::size_t i = 0; i < fin.size(); ++i)
+    EXPECT_NEAR(std::log(pchip.objective({1.0, fin[i], 1.0, 0.0})), ln_at[i] + 0.1, 1e-12) << "a node";
+  double least = INFINITY;
+  for (double f = 0; f <= 3.5; f += 0.01) least = std::min(least, pchip.objective({1.0, f, 0.0, 0.0}));
+  EXPECT_GE(least, std::exp(1.0) * (1 - 1e-12)) << "below the least node";
+  EXPECT_NEAR(pchip.optimum(), std::exp(1.0), 1e-12);
+  // The V's vertex: one-sided slopes of ln(time) at fin 1 agree (both 0) with PCHIP; multilinear
+  // interpolation has the kink (-1 and +0.5).
+  const auto slope = [](const bench::GridReplay& r, double h) {
+    return (std::log(r.objective({1.0, 1.0 + h, 0.0, 0.0})) - std::log(r.objective({1.0, 1.0, 0.0, 0.0}))) / h;
+  };
+  EXPECT_NEAR(slope(pchip, 1e-6), 0.0, 1e-4);
+  EXPECT_NEAR(slope(pchip, -1e-6), 0.0, 1e-4);
+  EXPECT_NEAR(slope(linear, -1e-6), -1.0, 1e-4);
+  EXPECT_NEAR(slope(linear, 1e-6), 0.5, 1e-4);
+  // A linear ln(time) is reproduced exactly between nodes.
+  const bench::GridReplay law(coarse_grid(), {}, bench::Interpolation::pchip);
+  EXPECT_NEAR(law.objective({1.0, 0.7, 1.3, 1.9}), grid_law(0.7, 1.3, 1.9), 1e-12);
+}
+
+// With a refinement and PCHIP the replay stays continuous across the box's inner faces (fin 2,
+// fill 2) on a curved coarse law, where the fine nodes' own PCHIP would take the faces' values
+// from other nodes than the coarse one does; the refined nodes keep their values.
+TEST(GridReplay, PchipWithARefinementIsContinuousAcrossTheInnerFaces) {
+  auto coarse = coarse_grid();
+  for (auto& n : coarse) n.objective *= std::exp(0.3 * std::pow(n.x[1] - 1.5, 2) * (1 + 0.2 * n.x[2]) - 0.1 * n.x[2] * n.x[3]);
+  const bench::GridReplay replay(coarse, refined_grid(), bench::Interpolation::pchip);
+  for (const auto& n : refined_grid()) EXPECT_NEAR(replay.objective(n.x) / n.objective, 1.0, 1e-12) << "a refined node";
+  for (double f : {0.3, 0.7, 1.6})
+    for (double s : {0.0, 0.3, 1.5}) {
+      const double below = replay.objective({1.0, f, 2.0 - 1e-9, s}), above = replay.objective({1.0, f, 2.0 + 1e-9, s});
+      EXPECT_NEAR(above / below, 1.0, 1e-6) << "across fill 2 at fin " << f << ", speed " << s;
+      const double inside = replay.objective({1.0, 2.0 - 1e-9, 2.0 + f, s}), outside = replay.objective({1.0, 2.0 + 1e-9, 2.0 + f, s});
+      EXPECT_NEAR(inside / outside, 1.0, 1e-6) << "across fin 2 at fill " << 2.0 + f << ", speed " << s;
+    }
+}
+
 TEST(GridReplay, RefusesARefinementThatWouldLeaveAStepOrAHole) {
   auto on_face = refined_grid();
   on_face.push_back({{1.0, 0.0, 2.0, 0.0}, 5.0, 0.02});  // measured on the inner face
