@@ -180,55 +180,33 @@ class GridReplay {
   std::size_t coarse_size() const { return coarse_.value.size(); }
 
   double objective(const std::array<double, 4>& x) const {
-    if (how_ == Interpolation::pchip && in_box(x)) return coarse_.interpolate(x, false, how_) * correction_.interpolate(x, false, how_);
+    if (how_ == Interpolation::pchip && refined_ && x[0] == slice_.axes[0][0]) return slice_.interpolate(x, false, how_);
     return of(x).interpolate(x, false, how_);
   }
   double log_sd(const std::array<double, 4>& x) const { return of(x).interpolate(x, true); }
 
-  // The least value of the replay: the least node it uses, where a multilinear interpolant or a
-  // PCHIP without a refinement takes its minimum. With a refinement, PCHIP's product of two
-  // interpolants (below) can dip a little below the nodes between them: the cells around the
-  // least node are then searched too, on a grid of 1/40 of a cell.
+  // The least node value the replay uses: either interpolant takes its minimum at a node (PCHIP:
+  // each pass stays within its nodes' range; the slice's added nodes are values of the coarse
+  // interpolant, within the coarse nodes' range).
   double optimum() const {
     double best = std::numeric_limits<double>::infinity();
-    std::array<double, 4> at{};
-    const auto take = [&](const std::array<double, 4>& x, double v) {
-      if (v < best) {
-        best = v;
-        at = x;
-      }
-    };
     for (const auto& [x, v] : coarse_.value)
-      if (!in_box(x)) take(x, v.first);
+      if (!in_box(x)) best = std::min(best, v.first);
     if (refined_)
-      for (const auto& [x, v] : fine_.value) take(x, v.first);
-    if (how_ != Interpolation::pchip || !refined_ || !in_box(at)) return best;
-    std::array<std::pair<double, double>, 4> range;
-    for (int a = 1; a < 4; ++a) {
-      const auto& v = fine_.axes[a];
-      const auto i = std::find(v.begin(), v.end(), at[a]) - v.begin();
-      range[a] = {v[std::max<long>(i - 1, 0)], v[std::min<long>(i + 1, static_cast<long>(v.size()) - 1)]};
-    }
-    const int steps = 80;  // two cells a side, 40 steps a cell
-    std::array<double, 4> x{at[0], 0, 0, 0};
-    for (int i = 0; i <= steps; ++i)
-      for (int j = 0; j <= steps; ++j)
-        for (int k = 0; k <= steps; ++k) {
-          x[1] = range[1].first + (range[1].second - range[1].first) * i / steps;
-          x[2] = range[2].first + (range[2].second - range[2].first) * j / steps;
-          x[3] = range[3].first + (range[3].second - range[3].first) * k / steps;
-          take(x, objective(x));
-        }
+      for (const auto& [x, v] : fine_.value) best = std::min(best, v.first);
     return best;
   }
 
  private:
   Lattice coarse_, fine_;
-  // PCHIP inside the box: the coarse interpolant times a PCHIP of the fine nodes' ratios to it,
-  // which are 1 on the box's inner faces. A PCHIP of the fine nodes alone would take the faces'
-  // values from other nodes than the coarse interpolant does, and leave a step there (2.3 % on
-  // the refined DEM grid, at fin 3 mm); the ratio's interpolant is 1 all over each such face.
-  Lattice correction_;
+  // PCHIP with a refinement: the refined ball size's whole slice as one lattice, on the union of
+  // the coarse and the refined axes, its nodes the measured ones inside the box and the coarse
+  // interpolant's values elsewhere. A PCHIP of the box's nodes alone takes the values on the
+  // box's inner faces from other nodes than the coarse interpolant does and leaves a step there
+  // (2.3 % on the refined DEM grid, at fin 3 mm); one lattice over the slice has none. A product
+  // of the coarse interpolant and an interpolated correction, tried too, has no step either, but
+  // dipped 9 % below every node between them.
+  Lattice slice_;
   Interpolation how_ = Interpolation::multilinear;
   bool refined_ = false;
   std::size_t measured_ = 0;
@@ -288,9 +266,25 @@ class GridReplay {
                                : GridNode{x, m->second.first, m->second.second});
         }
     fine_ = Lattice::of(nodes);
-    std::vector<GridNode> ratios;
-    for (const auto& n : nodes) ratios.push_back({n.x, n.objective / coarse_.interpolate(n.x, false, how_), 0.0});
-    correction_ = Lattice::of(ratios);
+    if (how_ == Interpolation::pchip) {
+      std::array<std::set<double>, 4> all;
+      all[0] = {ball};
+      for (int a = 1; a < 4; ++a) {
+        all[a].insert(coarse_.axes[a].begin(), coarse_.axes[a].end());
+        all[a].insert(fine_.axes[a].begin(), fine_.axes[a].end());
+      }
+      std::vector<GridNode> slice;
+      for (double f : all[1])
+        for (double j : all[2])
+          for (double s : all[3]) {
+            const std::array<double, 4> at{ball, f, j, s};
+            const auto m = fine_.value.find(at);
+            slice.push_back(m != fine_.value.end()  // the box's nodes: measured, or its inner faces
+                                ? GridNode{at, m->second.first, m->second.second}
+                                : GridNode{at, coarse_.interpolate(at, false, how_), coarse_.interpolate(at, true)});
+          }
+      slice_ = Lattice::of(slice);
+    }
     measured_ = measured.size();
     refined_ = true;
   }

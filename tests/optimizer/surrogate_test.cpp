@@ -433,6 +433,11 @@ TEST(GridReplay, PchipWithARefinementIsContinuousAcrossTheInnerFaces) {
       const double inside = replay.objective({1.0, 2.0 - 1e-9, 2.0 + f, s}), outside = replay.objective({1.0, 2.0 + 1e-9, 2.0 + f, s});
       EXPECT_NEAR(inside / outside, 1.0, 1e-6) << "across fin 2 at fill " << 2.0 + f << ", speed " << s;
     }
+  double least = INFINITY;
+  for (int i = 0; i <= 40; ++i)
+    for (int j = 0; j <= 40; ++j)
+      for (int k = 0; k <= 20; ++k) least = std::min(least, replay.objective({1.0, 0.1 * i, 0.1 * j, 0.1 * k}));
+  EXPECT_GE(least, replay.optimum() * (1 - 1e-12)) << "a value below the least node";
 }
 
 TEST(GridReplay, RefusesARefinementThatWouldLeaveAStepOrAHole) {
