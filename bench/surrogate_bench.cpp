@@ -209,6 +209,7 @@ int main(int argc, char** argv) {
   std::string problem_filter;  // comma-separated prefixes of problem names (empty: all)
   bool timing = true, trace = false;
   bench::Interpolation replay = bench::Interpolation::multilinear;
+  std::vector<int> budgets;  // the numbers of evaluations tabulated (--budgets 10,20,...; ascending)
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--seeds" && i + 1 < argc) seeds = std::atoi(argv[++i]);
@@ -219,10 +220,15 @@ int main(int argc, char** argv) {
     else if (a == "--csv" && i + 1 < argc) csv_file = argv[++i];
     else if (a == "--methods" && i + 1 < argc) method_list = argv[++i];
     else if (a == "--no-timing") timing = false;
+    else if (a == "--budgets" && i + 1 < argc) {
+      std::stringstream ss(argv[++i]);
+      for (std::string b; std::getline(ss, b, ',');) budgets.push_back(std::stoi(b));
+      std::sort(budgets.begin(), budgets.end());
+    }
     else if (a == "--trace") trace = true;
     else if (a == "--problems" && i + 1 < argc) problem_filter = argv[++i];
     else {
-      std::fprintf(stderr, "usage: surrogate_bench [--seeds N] [--grid FILE] [--refine FILE] [--replay multilinear|pchip] [--csv FILE] [--methods a,b,...] [--problems mill,valley,two,narrow,DEM] [--trace] [--no-timing]\n");
+      std::fprintf(stderr, "usage: surrogate_bench [--seeds N] [--grid FILE] [--refine FILE] [--replay multilinear|pchip] [--budgets 10,20,...] [--csv FILE] [--methods a,b,...] [--problems mill,valley,two,narrow,DEM] [--trace] [--no-timing]\n");
       return 2;
     }
   }
@@ -259,7 +265,7 @@ int main(int argc, char** argv) {
   }
   // 64: a third of the recorded coarse grid's 192 designs, issue 29's budget for it; a refinement
   // adds nodes to the replay, not evaluations to the budget.
-  const std::vector<int> budgets = {10, 15, 20, 30, 40, 60, 64};
+  if (budgets.empty()) budgets = {10, 15, 20, 30, 40, 60, 64};
   std::FILE* csv = csv_file.empty() ? nullptr : std::fopen(csv_file.c_str(), "w");
   if (csv) std::fprintf(csv, "problem,method,evaluations,seed,regret,best_evaluated_regret\n");
 
