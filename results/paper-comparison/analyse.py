@@ -13,6 +13,7 @@ import csv
 import json
 import math
 import os
+import random
 import sys
 
 HERE = os.path.dirname(os.path.abspath(__file__))
@@ -45,6 +46,17 @@ def merged(x, k):
     return [mean(x[i:i + k]) for i in range(0, len(x) - len(x) % k, k)]
 
 
+def statistics(x):
+    """Mean, standard error (all batches; from pairs of batches), lag-1 and drift of batch means x."""
+    pairs = merged(x, 2)
+    h = len(x) // 2  # drift: the second half of the window against the first
+    first = mean(x[:h])
+    return {"mean": mean(x), "stderr": stderr(x), "stderr_pairs": stderr(pairs) if len(pairs) > 1 else None,
+            "lag1": lag1(x), "drift": mean(x[len(x) - h:]) / first - 1 if first else float("nan"),
+            "drift_stderr": math.hypot(stderr(x[:h]), stderr(x[len(x) - h:])) / first if h > 1 and first else None,
+            "batches": x}
+
+
 def load(runs):
     points = {}
     for name in sorted(os.listdir(runs)):
@@ -61,14 +73,23 @@ def load(runs):
         merge = 2 if name.startswith("rocking") else 1
         p["batches"] = len(s["batches"]) // merge
         p["batches_per_revolution"] = s["scene"]["run"].get("batches_per_revolution", 1)
+        p["amplitude_deg"] = round(s["scene"]["mill"].get("rocking", {}).get("amplitude_deg", 0.0), 6)
+        p["sample_revolutions"] = s["scene"]["run"]["sample_revolutions"]
         for key, label in DEFINITIONS:
-            x = merged([b[key] for b in s["batches"]], merge)
-            pairs = merged(x, 2)
-            h = len(x) // 2  # drift: the second half of the window against the first
-            p[label] = {"mean": mean(x), "stderr": stderr(x), "stderr_pairs": stderr(pairs) if len(pairs) > 1 else None,
-                        "lag1": lag1(x), "drift": mean(x[len(x) - h:]) / mean(x[:h]) - 1,
-                        "drift_stderr": math.hypot(stderr(x[:h]), stderr(x[len(x) - h:])) / mean(x[:h]) if h > 1 else None,
-                        "batches": x}
+            p[label] = statistics(merged([b[key] for b in s["batches"]], merge))
+        # The powers in the same batches (a rocking run's summary.json power_stderr comes from its
+        # quarter swings, which follow the phase): the drive, the swing and their sum.
+        for key, series in (("drive_power", [b["power"] for b in s["batches"]]),
+                            ("swing_power_batches", [b.get("swing_power", 0.0) for b in s["batches"]]),
+                            ("total_power", [b["power"] + b.get("swing_power", 0.0) for b in s["batches"]])):
+            st = statistics(merged(series, merge)) if any(series) else None
+            p[key] = {k: st[k] for k in ("mean", "stderr", "stderr_pairs")} if st else None
+        # The quarter batches themselves (normal E_W, drive power): at a rocking run's turning
+        # points (odd quarters, phases 0.21-0.46 and 0.71-0.96) and through horizontal (even).
+        q = [b["specific_impact_energy_normal"] for b in s["batches"]]
+        qp = [b["power"] for b in s["batches"]]
+        p["quarters"] = {"normal_odd": mean(q[0::2]), "normal_even": mean(q[1::2]),
+                         "power_odd": mean(qp[0::2]), "power_even": mean(qp[1::2])} if len(q) > 1 else None
         points[name] = p
     return points
 
@@ -107,6 +128,121 @@ COMPARISONS = [  # finding, (point, reference point), what the paper shows
     ("check: quarter-revolution batches / fin-period batches, same scene (2 against 3 revolutions)", "tumbling-0.8Nc-whole",
      "tumbling-0.8Nc-whole-k3", "0"),
 ]
+
+
+# F1's amplitude sensitivity: the rocking runs of the F1 scene at each amplitude (the 30 deg scene is
+# rocking-0.8Nc-whole, the others rocking-0.8Nc-whole-aNN), against the tumbling run at the same
+# speed, which is also the 0 deg limit (theta = A sin(2 pi f t) with A = 0 is the tumbling mill).
+ROCKING_SCENE, TUMBLING_REFERENCE = "rocking-0.8Nc-whole", "tumbling-0.8Nc-whole-k3"
+INVERSE_TARGETS = (0.0, -0.05, -0.10)  # rocking / tumbling - 1 at which the amplitude is estimated
+INVERSE_SAMPLES = 4000
+
+
+def crossing(curve, target, square_first=False):
+    """The smallest amplitude above 0 where a piecewise-linear curve [(A, d)] (A ascending, the first
+    point the 0 deg anchor) reaches d = target, or None. square_first: interpolate in A^2 on the
+    first interval (an E_W even in A, as theta -> -theta is a phase shift of half a swing, goes as
+    A^2 near 0 if it is smooth there)."""
+    for (a0, d0), (a1, d1) in zip(curve, curve[1:]):
+        if a0 == 0 and target == d0:
+            continue  # the anchor itself: equality at 0 deg holds by construction
+        if (d0 - target) * (d1 - target) <= 0 and d1 != d0:
+            f = (target - d0) / (d1 - d0)
+            if square_first and a0 == 0:
+                return a1 * math.sqrt(f)
+            return a0 + f * (a1 - a0)
+    return None
+
+
+def amplitude_sensitivity(points):
+    """Rocking E_W (four definitions) and drive + swing power against amplitude, each against the
+    tumbling reference, and the inverse estimate: the amplitude at which rocking / tumbling - 1
+    reaches each INVERSE_TARGETS value, by interpolation between the measured amplitudes with the
+    0 deg anchor; its error from INVERSE_SAMPLES draws of every run's mean (independent normals
+    with the run's standard error; the reference's is shared by all points, as it should be)."""
+    ref = points.get(TUMBLING_REFERENCE)
+    rock = sorted((p for n, p in points.items() if n == ROCKING_SCENE or n.startswith(ROCKING_SCENE + "-a")),
+                  key=lambda p: p["amplitude_deg"])
+    if ref is None or not rock:
+        return None
+    rows = []
+    for p in rock:
+        row = {"run": p["name"], "amplitude_deg": p["amplitude_deg"], "swings": p["sample_revolutions"],
+               "half_swings": p["batches"], "wall_time_s": p["wall_time"], "build": p["build"]}
+        for _, l in DEFINITIONS:
+            d, e = ratio(p[l], ref[l])
+            row[l] = {"mean": p[l]["mean"], "stderr": p[l]["stderr"], "relative_difference": d, "stderr_difference": e}
+        for key in ("drive_power", "swing_power_batches", "total_power"):
+            row[key] = p[key]
+        d, e = ratio(p["total_power"], ref["total_power"])
+        row["total_power"] = dict(p["total_power"], relative_difference=d, stderr_difference=e)
+        row["quarters"] = p["quarters"]
+        rows.append(row)
+    rng = random.Random(1)
+    inverse = {}
+    for _, l in DEFINITIONS:
+        amps = [0.0] + [p["amplitude_deg"] for p in rock]
+        central = [(0.0, 0.0)] + [(p["amplitude_deg"], p[l]["mean"] / ref[l]["mean"] - 1) for p in rock]
+        draws = []
+        for _ in range(INVERSE_SAMPLES):
+            t = rng.gauss(ref[l]["mean"], ref[l]["stderr"])
+            draws.append([(0.0, 0.0)] + [(p["amplitude_deg"], rng.gauss(p[l]["mean"], p[l]["stderr"]) / t - 1) for p in rock])
+        inverse[l] = []
+        for target in INVERSE_TARGETS:
+            for square in (False, True):
+                a = crossing(central, target, square)
+                found = [x for x in (crossing(c, target, square) for c in draws) if x is not None]
+                inverse[l].append({
+                    "target": target, "first_interval": "A^2" if square else "A", "amplitude_deg": a,
+                    "sd_deg": stderr(found) * math.sqrt(len(found)) if len(found) > 1 else None,
+                    "share_of_draws_with_a_crossing": len(found) / INVERSE_SAMPLES,
+                    "below_smallest_measured_amplitude": a is not None and a < min(amps[1:]),  # rests on the 0 deg anchor
+                    "bracket_deg": next(([a0, a1] for (a0, _), (a1, _) in zip(central, central[1:])
+                                         if a is not None and a0 <= a <= a1), None)})
+    return {"reference": TUMBLING_REFERENCE, "rows": rows,
+            "reference_points": {k: {"mean": ref[k]["mean"], "stderr": ref[k]["stderr"]}
+                                 for k in [l for _, l in DEFINITIONS] + ["total_power"]},
+            "inverse_estimate": inverse,
+            "note": "an inverse estimate of the amplitude at which our rocking mill would match our tumbling "
+                    "mill, by interpolation; not a measurement of the paper's mill"}
+
+
+def print_amplitude_sensitivity(a):
+    print(f"\nF1 amplitude sensitivity, against {a['reference']} (the 0 deg limit); half-swing batches")
+    print("\n| amplitude [deg] | swings | " + " | ".join(l for _, l in DEFINITIONS) +
+          " | drive [W] | swing [W] | drive + swing [W] | quarters at turning points / through horizontal (n; drive W) |")
+    print("|---|---|" + "---|" * (len(DEFINITIONS) + 4))
+    ref = a["reference_points"]
+    print(f"| 0 ({a['reference']}) | | " + " | ".join(f"{ref[l]['mean']:.2f} +- {ref[l]['stderr']:.2f}" for _, l in DEFINITIONS) +
+          f" | {ref['total_power']['mean']:.1f} +- {ref['total_power']['stderr']:.1f} | 0 | "
+          f"{ref['total_power']['mean']:.1f} +- {ref['total_power']['stderr']:.1f} | |")
+    for r in a["rows"]:
+        cells = [f"{r[l]['mean']:.2f} +- {r[l]['stderr']:.2f} ({100 * r[l]['relative_difference']:+.1f} +- "
+                 f"{100 * r[l]['stderr_difference']:.1f} %)" for _, l in DEFINITIONS]
+        tp, q = r["total_power"], r["quarters"]
+        print(f"| {r['amplitude_deg']:g} | {r['swings']:g} | " + " | ".join(cells) +
+              f" | {r['drive_power']['mean']:.1f} +- {r['drive_power']['stderr']:.1f}"
+              f" | {r['swing_power_batches']['mean']:.2f} +- {r['swing_power_batches']['stderr']:.2f}"
+              f" | {tp['mean']:.1f} +- {tp['stderr']:.1f} ({100 * tp['relative_difference']:+.1f} +- {100 * tp['stderr_difference']:.1f} %)"
+              f" | {q['normal_odd']:.2f} / {q['normal_even']:.2f}; {q['power_odd']:.0f} / {q['power_even']:.0f} |")
+    print(f"\nINVERSE ESTIMATE ({a['note']}): amplitude [deg] at which rocking / tumbling - 1 reaches the target,"
+          " first interval (0 deg anchor to the smallest measured amplitude) linear in A or in A^2")
+    print("\n| definition | target | linear in A | in A^2 on the first interval |")
+    print("|---|---|---|---|")
+    for _, l in DEFINITIONS:
+        by = {}
+        for e in a["inverse_estimate"][l]:
+            by.setdefault(e["target"], {})[e["first_interval"]] = e
+        for target, es in by.items():
+            cells = []
+            for k in ("A", "A^2"):
+                e = es[k]
+                if e["amplitude_deg"] is None:
+                    cells.append(f"no crossing above 0 deg ({100 * e['share_of_draws_with_a_crossing']:.0f} % of draws cross)")
+                else:
+                    cells.append(f"{e['amplitude_deg']:.1f} +- {e['sd_deg'] or 0:.1f} (between {e['bracket_deg'][0]:g} and "
+                                 f"{e['bracket_deg'][1]:g} deg; {100 * e['share_of_draws_with_a_crossing']:.0f} % of draws cross)")
+            print(f"| {l} | {100 * target:+.0f} % | " + " | ".join(cells) + " |")
 
 
 def main():
@@ -179,7 +315,10 @@ def main():
             total = sum(k.values())
             print(f"| {fins} | {label} | {k['ball_ball'] / total:.3f} | {k['ball_wall'] / total:.3f} | "
                   f"{k['ball_fin'] / total:.3f} | {s['specific_impact_energy']:.2f} |")
-    json.dump({"pooled_lag1": pooled, "findings": findings,
+    amplitudes = amplitude_sensitivity(points)
+    if amplitudes:
+        print_amplitude_sensitivity(amplitudes)
+    json.dump({"pooled_lag1": pooled, "findings": findings, "f1_amplitude_sensitivity": amplitudes,
                "points": {k: {kk: vv for kk, vv in v.items()} for k, v in points.items()}},
               open(os.path.join(HERE, "findings.json"), "w"), indent=1)
 
