@@ -101,6 +101,111 @@ def ratio(a, b):
     return r - 1, e
 
 
+# F3 over the paper's friction range (issue 35): 1.0 / 0.8 Nc in the 120 mm slice, both after 3
+# warm-up and 3 sampled revolutions, at ball and wall friction mu (0.8 is Table 1's); the slice
+# against the whole pot at 1.0 Nc; and the 1.0 Nc charge over 9 sampled revolutions (its drift).
+F3_FRICTION = [  # mu, 1.0 Nc run, 0.8 Nc run
+    (0.3, "tumbling-1.0Nc-slice120-warm3-mu0.3", "tumbling-0.8Nc-slice120-warm3-mu0.3"),
+    (0.5, "tumbling-1.0Nc-slice120-warm3-mu0.5", "tumbling-0.8Nc-slice120-warm3-mu0.5"),
+    (0.8, "tumbling-1.0Nc-slice120-warm3", "tumbling-0.8Nc-slice120-warm3"),
+]
+F3_CHECKS = [  # what, point, reference: the slice against the whole pot at 1.0 Nc, and a second seed
+    ("check: slice 120 mm / whole pot, 1.0 Nc, 3 + 3 revolutions, mu 0.8", "tumbling-1.0Nc-slice120-warm3",
+     "tumbling-1.0Nc-whole-warm3"),
+    ("check: the same, slice with seed 2", "tumbling-1.0Nc-slice120-warm3-seed2", "tumbling-1.0Nc-whole-warm3"),
+    ("check: seed 2 / seed 1, slice 120 mm, 1.0 Nc, mu 0.8", "tumbling-1.0Nc-slice120-warm3-seed2",
+     "tumbling-1.0Nc-slice120-warm3"),
+]
+F3_LONG = ("tumbling-1.0Nc-slice120-warm3-sample9", "tumbling-0.8Nc-slice120-warm3-sample9")  # 3 + 9 revolutions, mu 0.8
+
+def verdict(d, e, sign):
+    """The summary table's verdict on d +- e where the paper shows sign (-1 a drop, +1 a rise, 0 equal):
+    R (its way) or N (the other way) at 3 se or more ("differs" where it shows 0), noise within 2 se."""
+    z = d / e if e > 0 else math.copysign(math.inf, d)
+    if abs(z) < 2:
+        return "noise"
+    if abs(z) < 3:
+        return f"{z:+.1f} se"
+    if sign == 0:
+        return "differs"
+    return "R" if z * sign > 0 else "N"
+
+
+def f3_friction(points, runs):
+    """Prints F3's tables (1.0 / 0.8 Nc per friction, the slice check, the long run's drift) and
+    returns their rows in the shape of findings.json's comparisons, with a verdict per definition."""
+    rows = []
+
+    def compare(what, a, b, paper, sign, pa=None, pb=None):
+        pa, pb = pa or points[a], pb or points[b]
+        row = {"comparison": what, "point": a, "reference": b, "paper": paper}
+        for _, l in DEFINITIONS + [(None, "power")]:
+            x, y = (pa[l], pb[l]) if l != "power" else ({"mean": pa["power"], "stderr": pa["power_stderr"]},
+                                                         {"mean": pb["power"], "stderr": pb["power_stderr"]})
+            d, e = ratio(x, y)
+            row[l] = {"relative_difference": d, "stderr": e, "z": d / e if e > 0 else None, "verdict": verdict(d, e, sign)}
+        rows.append(row)
+        return row
+
+    def cells(row, keys):
+        return " | ".join(f"{100 * row[k]['relative_difference']:+.1f} +- {100 * row[k]['stderr']:.1f} % "
+                          f"**{row[k]['verdict']}**" for k in keys)
+
+    labels = [l for _, l in DEFINITIONS]
+    if not any(a in points and b in points for _, a, b in F3_FRICTION):
+        return rows
+    print("\nF3: 1.0 / 0.8 Nc, 120 mm slice, both after 3 warm-up revolutions, 3 sampled (9 batches), ball and wall "
+          "friction mu; verdict R = a drop at 3 se or more")
+    print("\n| mu | " + " | ".join(labels) + " | drive power | 1.0 Nc: 2nd half / 1st half - 1 (n / fo) |")
+    print("|---|" + "---|" * (len(labels) + 2))
+    for mu, a, b in F3_FRICTION:
+        if a in points and b in points:
+            row = compare(f"F3 1.0 Nc / 0.8 Nc, slice 120 mm, 3 + 3 revolutions, mu {mu}", a, b, "< 0 (a drop)", -1)
+            drift = " / ".join(f"{100 * points[a][l]['drift']:+.1f} +- {100 * points[a][l]['drift_stderr']:.1f} %"
+                               for l in ("normal", "full_once"))
+            print(f"| {mu} | " + cells(row, labels + ["power"]) + f" | {drift} |")
+    print("\n| check, 1.0 Nc, mu 0.8 | " + " | ".join(labels) + " | drive power |")
+    print("|---|" + "---|" * (len(labels) + 1))
+    for what, a, b in F3_CHECKS:
+        if a in points and b in points:
+            print(f"| {a} / {b} | " + cells(compare(what, a, b, "0", 0), labels + ["power"]) + " |")
+    halves = {}
+    for name in F3_LONG:
+        if name not in points:
+            continue
+        p = points[name]
+        power = [b["power"] for b in json.load(open(os.path.join(runs, name, "summary.json")))["batches"]]
+        k, h = p["batches_per_revolution"], p["batches"] // 2  # the halves of the window, as in load's drift
+
+        def window(part):
+            w = {l: statistics(part(p[l]["batches"])) for l in labels}
+            pw = statistics(part(power))
+            w["power"], w["power_stderr"] = pw["mean"], pw["stderr"]
+            return w
+
+        halves[name] = {"all": p, "first half": window(lambda x: x[:h]), "second half": window(lambda x: x[-h:])}
+        print(f"\nF3 drift: {name}, 3 warm-up + {len(power) // k} sampled revolutions; means of each revolution ({k} batches)")
+        print("\n| sampled revolution | " + " | ".join(labels) + " | drive power [W] |")
+        print("|---|" + "---|" * (len(labels) + 1))
+        for i, rev in enumerate(zip(*[merged(p[l]["batches"], k) for l in labels] + [merged(power, k)])):
+            print(f"| {i + 1} | " + " | ".join(f"{v:.2f}" for v in rev[:-1]) + f" | {rev[-1]:.1f} |")
+        drift = compare(f"F3 drift: {name}, second half / first half of {len(power) // k} sampled revolutions "
+                        f"({h} batches each)", name, name, "0 if stationary", 0,
+                        halves[name]["second half"], halves[name]["first half"])
+        print("\n| 2nd half / 1st half | " + " | ".join(labels) + " | drive power |")
+        print("|---|" + "---|" * (len(labels) + 1))
+        print(f"| {name} | " + cells(drift, labels + ["power"]) + " |")
+    if all(n in halves for n in F3_LONG):
+        a, b = F3_LONG
+        print("\n| 1.0 / 0.8 Nc, 3 + 9 revolutions, mu 0.8, the same window | " + " | ".join(labels) + " | drive power |")
+        print("|---|" + "---|" * (len(labels) + 1))
+        for what in ("all", "first half", "second half"):
+            row = compare(f"F3 1.0 Nc / 0.8 Nc, slice 120 mm, mu 0.8, 3 + 9 revolutions: {what} of the sampled window",
+                          a, b, "< 0 (a drop)", -1, halves[a][what], halves[b][what])
+            print(f"| {what} | " + cells(row, labels + ["power"]) + " |")
+    return rows
+
+
 COMPARISONS = [  # finding, (point, reference point), what the paper shows
     ("F1 rocking / tumbling, 0.8 Nc (whole pot, 20 mm fins)", "rocking-0.8Nc-whole", "tumbling-0.8Nc-whole-k3",
      "about equal (same Kp at 0.8 Nc, one Kp-E_W line)"),
@@ -299,6 +404,7 @@ def main():
             cells.append(f"{100 * d:+.1f} +- {100 * e:.1f} % ({d / e:+.1f} se)")
         findings.append(row)
         print(f"| {what} | {paper} | " + " | ".join(cells) + " |")
+    findings += f3_friction(points, runs)
     # Where each definition's energy comes from: the share of each contact kind in E_W, from
     # summary.json's impact_energy_by_kind (the run's own definition): the *-fullonce runs give
     # full_once's split, their seed-1 twins (run.impact_speed normal) the normal one.
