@@ -116,7 +116,11 @@ F3_CHECKS = [  # what, point, reference: the slice against the whole pot at 1.0 
     ("check: seed 2 / seed 1, slice 120 mm, 1.0 Nc, mu 0.8", "tumbling-1.0Nc-slice120-warm3-seed2",
      "tumbling-1.0Nc-slice120-warm3"),
 ]
-F3_LONG = ("tumbling-1.0Nc-slice120-warm3-sample9", "tumbling-0.8Nc-slice120-warm3-sample9")  # 3 + 9 revolutions, mu 0.8
+F3_LONG = [  # mu, 1.0 Nc run of 3 + 9 revolutions, 0.8 Nc reference (its 3 + 9 run at mu 0.8, else the 3 + 3 one)
+    (0.3, "tumbling-1.0Nc-slice120-warm3-sample9-mu0.3", "tumbling-0.8Nc-slice120-warm3-mu0.3"),
+    (0.5, "tumbling-1.0Nc-slice120-warm3-sample9-mu0.5", "tumbling-0.8Nc-slice120-warm3-mu0.5"),
+    (0.8, "tumbling-1.0Nc-slice120-warm3-sample9", "tumbling-0.8Nc-slice120-warm3-sample9"),
+]
 
 def verdict(d, e, sign):
     """The summary table's verdict on d +- e where the paper shows sign (-1 a drop, +1 a rise, 0 equal):
@@ -170,7 +174,7 @@ def f3_friction(points, runs):
         if a in points and b in points:
             print(f"| {a} / {b} | " + cells(compare(what, a, b, "0", 0), labels + ["power"]) + " |")
     halves = {}
-    for name in F3_LONG:
+    for name in [a for _, a, _ in F3_LONG] + [b for _, _, b in F3_LONG if "sample9" in b]:
         if name not in points:
             continue
         p = points[name]
@@ -195,14 +199,17 @@ def f3_friction(points, runs):
         print("\n| 2nd half / 1st half | " + " | ".join(labels) + " | drive power |")
         print("|---|" + "---|" * (len(labels) + 1))
         print(f"| {name} | " + cells(drift, labels + ["power"]) + " |")
-    if all(n in halves for n in F3_LONG):
-        a, b = F3_LONG
-        print("\n| 1.0 / 0.8 Nc, 3 + 9 revolutions, mu 0.8, the same window | " + " | ".join(labels) + " | drive power |")
-        print("|---|" + "---|" * (len(labels) + 1))
+    print("\n| 1.0 / 0.8 Nc, the 1.0 Nc run of 3 + 9 revolutions | window | 0.8 Nc reference | " + " | ".join(labels) +
+          " | drive power |")
+    print("|---|---|---|" + "---|" * (len(labels) + 1))
+    for mu, a, b in F3_LONG:
+        if a not in halves or b not in points:
+            continue
         for what in ("all", "first half", "second half"):
-            row = compare(f"F3 1.0 Nc / 0.8 Nc, slice 120 mm, mu 0.8, 3 + 9 revolutions: {what} of the sampled window",
-                          a, b, "< 0 (a drop)", -1, halves[a][what], halves[b][what])
-            print(f"| {what} | " + cells(row, labels + ["power"]) + " |")
+            ref, on = (halves[b][what], f"{b}, {what}") if b in halves else (points[b], f"{b}, all")
+            row = compare(f"F3 1.0 Nc / 0.8 Nc, slice 120 mm, mu {mu}: {what} of 9 sampled revolutions / {on}",
+                          a, b, "< 0 (a drop)", -1, halves[a][what], ref)
+            print(f"| mu {mu} | {what} | {on} | " + cells(row, labels + ["power"]) + " |")
     return rows
 
 
