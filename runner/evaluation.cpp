@@ -157,6 +157,8 @@ study::Record simulate(const EvaluationTask& task) {
     me.specific_impact_energy = m.specific_impact_energy;
     me.specific_impact_energy_normal = m.specific_impact_energy_normal;
     me.specific_impact_energy_full = m.specific_impact_energy_full;
+    me.specific_impact_energy_full_once = m.specific_impact_energy_full_once;
+    me.specific_dissipation_normal = m.specific_dissipation_normal;
     me.power = m.power;
     me.swing_power = m.swing_power.mean;
     me.powder_mass = scene.powder_mass;

@@ -53,7 +53,10 @@ std::string evaluations_csv(const std::vector<study::Record>& unsorted, const st
        "specific_impact_energy_J_per_kg_s,specific_impact_energy_stderr,power_W,power_stderr,kp_per_root_s,kp_stderr,"
        "grinding_time_s,grinding_time_stderr,specific_energy_kWh_per_t,throughput_kg_per_h,collision_rate_per_s,"
        "feasible,wall_time_s,fidelity,periodic_slice_m,threads,grinding_time_mean95_low_s,grinding_time_mean95_high_s,"
-       "grinding_time_new_mill95_low_s,grinding_time_new_mill95_high_s\n";
+       "grinding_time_new_mill95_low_s,grinding_time_new_mill95_high_s,"
+       "specific_impact_energy_normal,specific_impact_energy_normal_stderr,specific_impact_energy_full,"
+       "specific_impact_energy_full_stderr,specific_impact_energy_full_once,specific_impact_energy_full_once_stderr,"
+       "specific_dissipation_normal,specific_dissipation_normal_stderr\n";
   for (const auto& r : by_index(unsorted)) {
     c << r.index << ',' << study::status_name(r.status);
     for (const auto& k : leading) {
@@ -78,6 +81,10 @@ std::string evaluations_csv(const std::vector<study::Record>& unsorted, const st
     const auto end = [](double x) { return std::isinf(x) ? std::string("inf") : num(x); };
     for (const auto* v : {p ? &p->grinding_time_mean95 : nullptr, p ? &p->grinding_time_new_mill95 : nullptr})
       c << ',' << (v ? end((*v)[0]) : "") << ',' << (v ? end((*v)[1]) : "");
+    // Every E_W definition and the normal dissipation [J/(kg s)], whatever the study's.
+    for (const auto* e : {m ? &m->specific_impact_energy_normal : nullptr, m ? &m->specific_impact_energy_full : nullptr,
+                          m ? &m->specific_impact_energy_full_once : nullptr, m ? &m->specific_dissipation_normal : nullptr})
+      c << ',' << (e ? num(e->mean) : "") << ',' << (e ? num(e->stderr_) : "");
     c << '\n';
   }
   return c.str();

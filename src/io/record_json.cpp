@@ -90,6 +90,13 @@ void to_json(json& j, const Record& r) {
               {"steps", m->steps}, {"simulated_balls", m->simulated_balls}, {"max_overlap_ratio", m->max_overlap_ratio},
               {"energy_balance_relative_error", m->energy_balance_relative_error}, {"warnings", m->warnings},
               {"collision_rate_total", m->collision_rate_total}});
+    // Not for records read from journals written before these were recorded.
+    for (const auto& [key, e] : {std::pair{"specific_impact_energy_full_once", &m->specific_impact_energy_full_once},
+                                 std::pair{"specific_dissipation_normal", &m->specific_dissipation_normal}})
+      if (std::isfinite(e->mean)) {
+        j[key] = e->mean;
+        j[std::string(key) + "_stderr"] = number(e->stderr_);
+      }
     json rate = json::object();
     for (int k = 0; k < dem::contact_kind_count; ++k)
       rate[dem::contact_kind_name(static_cast<dem::ContactKind>(k))] = m->collision_rate[k];
@@ -155,6 +162,10 @@ void from_json(const json& j, Record& r) {
                                        number_at(j, "specific_impact_energy_normal_stderr", 0.0)};
     m.specific_impact_energy_full = {number_at(j, "specific_impact_energy_full"),
                                      number_at(j, "specific_impact_energy_full_stderr", 0.0)};
+    m.specific_impact_energy_full_once = {number_at(j, "specific_impact_energy_full_once"),
+                                          number_at(j, "specific_impact_energy_full_once_stderr")};
+    m.specific_dissipation_normal = {number_at(j, "specific_dissipation_normal"),
+                                     number_at(j, "specific_dissipation_normal_stderr")};
     m.power = {number_at(j, "power"), number_at(j, "power_stderr", 0.0)};
     m.swing_power = number_at(j, "swing_power", 0.0);
     m.powder_mass = number_at(j, "powder_mass", 0.0);

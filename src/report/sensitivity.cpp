@@ -105,16 +105,22 @@ std::vector<Reranking> rerankings(const SummaryInput& in) {
     out.push_back(x);
   }
 
-  // The other reading of the impact speed.
+  // The other readings of the impact speed: every definition a record carries.
   st.relation = relation;
-  const std::string used = impact_speed_of(in), other = used == "full" ? "normal" : "full";
-  {
+  const std::string used = impact_speed_of(in);
+  const auto reading = [](const study::Measurement& m, const std::string& speed) -> const mill::Estimate& {
+    return speed == "full" ? m.specific_impact_energy_full
+           : speed == "full_once" ? m.specific_impact_energy_full_once
+                                  : m.specific_impact_energy_normal;
+  };
+  for (const std::string other : {"normal", "full", "full_once"}) {
+    if (other == used) continue;
     Reranking x;
     x.condition = "E_W with the " + other + " impact speed (the study used the " + used + " one)";
     std::vector<Scored> s;
     int missing = 0;
     for (const auto* r : competitors) {
-      const mill::Estimate& e = other == "full" ? r->measured->specific_impact_energy_full : r->measured->specific_impact_energy_normal;
+      const mill::Estimate& e = reading(*r->measured, other);
       if (!(e.mean > 0) || !std::isfinite(e.mean)) {
         ++missing;
         continue;
@@ -132,7 +138,7 @@ std::vector<Reranking> rerankings(const SummaryInput& in) {
                other + "\"): a " + grinding::kp_form_name(relation.form) + " relation does not rank the same under a rescaled E_W";
     } else if (missing > 0) {
       x.note = "needs new runs: " + std::to_string(missing) + " of the competing designs have no " + other +
-               " reading journaled (run before both readings were recorded)";
+               " reading journaled (run before it was recorded)";
     } else {
       x = ranked(st, x.condition, s, recommended);
       x.note = "a proportional calibration refitted to the other reading rescales every Kp by one factor, so the ranking "

@@ -40,7 +40,11 @@ struct SweepCoordinate {
 // What the DEM measured.
 struct Measurement {
   mill::Estimate specific_impact_energy;  // [J/(kg s)], with the study's impact speed
+  // Every definition, whatever the study's (docs/physics.md, "E_W: which speed Eq. 10 counts"),
+  // so that a journal answers "would the ranking change with another one"; NaN in a record
+  // journaled before full_once and the dissipation were recorded.
   mill::Estimate specific_impact_energy_normal, specific_impact_energy_full;
+  mill::Estimate specific_impact_energy_full_once{NAN, NAN}, specific_dissipation_normal{NAN, NAN};
   mill::Estimate power;                   // [W]
   double swing_power = 0;                 // [W]
   double powder_mass = 0;                 // [kg]

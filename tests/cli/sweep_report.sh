@@ -15,6 +15,23 @@ fail() { echo "FAIL: $*"; exit 1; }
 [[ $(wc -l < "$work/full/evaluations.csv") -eq 5 ]] || fail "evaluations.csv does not hold 4 points"
 grep -qi nan "$work/full/evaluations.csv" && fail "NaN in evaluations.csv"
 [[ $(grep -c '^[0-9]*,ok,' "$work/full/evaluations.csv") -eq 4 ]] || fail "not every point ok"
+# Every E_W definition and the normal dissipation, in the journal and evaluations.csv, whatever
+# the study's (normal here): full_once counts a subset of the onsets the full reading counts.
+python3 - "$work/full" <<'PY' || fail "the E_W definitions in the journal or evaluations.csv"
+import csv, json, sys
+d = sys.argv[1]
+records = [json.loads(l) for l in open(d + "/journal.jsonl").read().splitlines()[1:]]
+rows = {int(r["index"]): r for r in csv.DictReader(open(d + "/evaluations.csv"))}
+assert len(records) == 4, len(records)
+for r in records:
+    n, f, o, q = (r[k] for k in ("specific_impact_energy_normal", "specific_impact_energy_full",
+                                 "specific_impact_energy_full_once", "specific_dissipation_normal"))
+    assert r["specific_impact_energy"] == n, ("the study's reading is the normal one", r["index"])
+    assert 0 < n <= f and 0 < o <= f and q > 0, (r["index"], n, f, o, q)
+    for k in ("specific_impact_energy_full_once", "specific_dissipation_normal"):
+        assert r[k + "_stderr"] > 0, (r["index"], k)
+        assert abs(float(rows[r["index"]][k]) / r[k] - 1) < 1e-9, (r["index"], k, rows[r["index"]][k], r[k])
+PY
 "$millopt" report "$work/full" > "$work/report.log" || fail "report exited $?"
 grep -q PARTIAL "$work/report.log" && fail "a finished sweep reported as partial"
 for f in report.html report.md; do [[ -s $work/full/$f ]] || fail "$f missing or empty"; done
@@ -109,6 +126,9 @@ grep -q 'no grinding prediction: E_W = ' "$work/outside/report.md" || fail "the 
 # Reports of the shipped optimisation and convergence runs.
 cp -r "$results/quickstart" "$work/opt"
 "$millopt" report "$work/opt" > /dev/null || fail "optimisation report exited $?"
+# Its journal predates the full_once reading: the report's reranking under it asks for new runs.
+grep -q 'E_W with the full_once impact speed (the study used the normal one) .*needs new runs' "$work/opt/report.md" ||
+  fail "the optimisation report does not say that the full_once reranking needs new runs: $(grep -o 'E_W with the full_once[^|]*|[^|]*|[^|]*' "$work/opt/report.md")"
 for fig in history ew_vs_fill ew_vs_speed_fraction time_vs_energy grinding_curves; do
   [[ -s $work/opt/figures/$fig.png ]] || fail "optimisation figure $fig.png missing"
 done

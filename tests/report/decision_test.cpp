@@ -53,6 +53,7 @@ study::Record record(int index, const study::Design& d, double time, double log_
   m.specific_impact_energy = {10 / std::sqrt(time / 3600), 0.05};
   m.specific_impact_energy_normal = m.specific_impact_energy;
   m.specific_impact_energy_full = {5 * m.specific_impact_energy.mean, 0.2};
+  m.specific_impact_energy_full_once = {4.9 * m.specific_impact_energy.mean, 0.2};
   m.power = {100, 0.5};
   m.powder_mass = 10;
   m.batches = 2;
@@ -223,8 +224,9 @@ TEST(DecisionSummary, SaysSoWhenTheAnswerIsAtABoundOfTheStudy) {
 }
 
 // A proportional calibration's band scales every Kp alike: the ranking cannot change. With the
-// other impact speed the designs keep their order here (full = 5 x normal for all), so the
-// recommended stays first; friction needs runs.
+// other impact speeds the designs keep their order here (full = 5 x normal, full_once = 4.9 x
+// normal for all), so the recommended stays first; friction needs runs. A reading that some
+// records lack (journaled before it was recorded) needs new runs.
 TEST(Sensitivity, RerankingsUnderTheCalibrationBandAndTheOtherImpactSpeed) {
   const study::Study s = two_variable_study();
   auto records = grid_records(s);
@@ -232,16 +234,26 @@ TEST(Sensitivity, RerankingsUnderTheCalibrationBandAndTheOtherImpactSpeed) {
   const nlohmann::json resolved = {{"resolved", nlohmann::json::object()}};
   const SummaryInput in{&s, &resolved, &records, &d, false, false, ""};
   auto list = rerankings(in);
-  ASSERT_EQ(list.size(), 5u);
+  ASSERT_EQ(list.size(), 6u);
   for (int k : {0, 1}) {
     EXPECT_TRUE(list[k].computed);
     EXPECT_EQ(list[k].best, 12);
     EXPECT_TRUE(list[k].robust);
   }
-  EXPECT_TRUE(list[2].computed);
-  EXPECT_EQ(list[2].best, 12);
-  EXPECT_FALSE(list[3].computed);
-  EXPECT_NE(list[3].note.find("needs new runs: #12"), std::string::npos) << list[3].note;
+  for (int k : {2, 3}) {
+    EXPECT_TRUE(list[k].computed) << list[k].condition;
+    EXPECT_EQ(list[k].best, 12);
+  }
+  EXPECT_NE(list[2].condition.find("with the full impact speed"), std::string::npos) << list[2].condition;
+  EXPECT_NE(list[3].condition.find("with the full_once impact speed"), std::string::npos) << list[3].condition;
+  EXPECT_FALSE(list[4].computed);
+  EXPECT_NE(list[4].note.find("needs new runs: #12"), std::string::npos) << list[4].note;
+  auto older = records;
+  older[3].measured->specific_impact_energy_full_once = {NAN, NAN};
+  const SummaryInput in_older{&s, &resolved, &older, &d, false, false, ""};
+  const auto without = rerankings(in_older);
+  EXPECT_FALSE(without[3].computed);
+  EXPECT_NE(without[3].note.find("1 of the competing designs have no full_once reading"), std::string::npos) << without[3].note;
   // The full reading reverses the order of #12 and its runner-up: no longer first, and far behind.
   const int second = d.ranking[1].index;
   for (auto& r : records)
@@ -318,17 +330,17 @@ TEST(Sensitivity, FrictionConditionsReadTheirRuns) {
   }
   const nlohmann::json resolved = {{"resolved", nlohmann::json::object()}};
   auto list = rerankings({&s, &resolved, &records, &d, false, false, dir});
-  ASSERT_EQ(list.size(), 5u);
-  EXPECT_TRUE(list[3].computed) << list[3].note;
-  EXPECT_EQ(list[3].best, 12);
-  EXPECT_TRUE(list[3].robust);
+  ASSERT_EQ(list.size(), 6u);
   EXPECT_TRUE(list[4].computed) << list[4].note;
-  EXPECT_NE(list[4].best, 12);
-  EXPECT_FALSE(list[4].robust) << "50 % slower at friction 0.9";
+  EXPECT_EQ(list[4].best, 12);
+  EXPECT_TRUE(list[4].robust);
+  EXPECT_TRUE(list[5].computed) << list[5].note;
+  EXPECT_NE(list[5].best, 12);
+  EXPECT_FALSE(list[5].robust) << "50 % slower at friction 0.9";
   std::filesystem::remove_all(dir + "/sensitivity/friction-" + std::to_string(d.ranking[2].index));
   list = rerankings({&s, &resolved, &records, &d, false, false, dir});
-  EXPECT_FALSE(list[3].computed);
-  EXPECT_NE(list[3].note.find("needs new runs"), std::string::npos);
+  EXPECT_FALSE(list[4].computed);
+  EXPECT_NE(list[4].note.find("needs new runs"), std::string::npos);
 }
 
 // Two points of a friction sweep differ in nothing else: the label must say so.
