@@ -115,6 +115,8 @@ F3_CHECKS = [  # what, point, reference: the slice against the whole pot at 1.0 
     ("check: the same, slice with seed 2", "tumbling-1.0Nc-slice120-warm3-seed2", "tumbling-1.0Nc-whole-warm3"),
     ("check: seed 2 / seed 1, slice 120 mm, 1.0 Nc, mu 0.8", "tumbling-1.0Nc-slice120-warm3-seed2",
      "tumbling-1.0Nc-slice120-warm3"),
+    ("check: the mean of the two seeds' slices / whole pot", ("tumbling-1.0Nc-slice120-warm3",
+     "tumbling-1.0Nc-slice120-warm3-seed2"), "tumbling-1.0Nc-whole-warm3"),
 ]
 F3_LONG = [  # mu, 1.0 Nc run of 3 + 9 revolutions, 0.8 Nc reference (its 3 + 9 run at mu 0.8, else the 3 + 3 one)
     (0.3, "tumbling-1.0Nc-slice120-warm3-sample9-mu0.3", "tumbling-0.8Nc-slice120-warm3-mu0.3"),
@@ -140,13 +142,14 @@ def f3_friction(points, runs):
     returns their rows in the shape of findings.json's comparisons, with a verdict per definition."""
     rows = []
 
+    def figure(pt, l):  # {"mean", "stderr"} of a definition, or of the drive power ("power")
+        return pt[l] if l != "power" else {"mean": pt["power"], "stderr": pt["power_stderr"]}
+
     def compare(what, a, b, paper, sign, pa=None, pb=None):
         pa, pb = pa or points[a], pb or points[b]
         row = {"comparison": what, "point": a, "reference": b, "paper": paper}
         for _, l in DEFINITIONS + [(None, "power")]:
-            x, y = (pa[l], pb[l]) if l != "power" else ({"mean": pa["power"], "stderr": pa["power_stderr"]},
-                                                         {"mean": pb["power"], "stderr": pb["power_stderr"]})
-            d, e = ratio(x, y)
+            d, e = ratio(figure(pa, l), figure(pb, l))
             row[l] = {"relative_difference": d, "stderr": e, "z": d / e if e > 0 else None, "verdict": verdict(d, e, sign)}
         rows.append(row)
         return row
@@ -171,8 +174,14 @@ def f3_friction(points, runs):
     print("\n| check, 1.0 Nc, mu 0.8 | " + " | ".join(labels) + " | drive power |")
     print("|---|" + "---|" * (len(labels) + 1))
     for what, a, b in F3_CHECKS:
-        if a in points and b in points:
-            print(f"| {a} / {b} | " + cells(compare(what, a, b, "0", 0), labels + ["power"]) + " |")
+        runs_a = a if isinstance(a, tuple) else (a,)  # several runs: the mean of their means (independent)
+        if all(n in points for n in runs_a + (b,)):
+            pa = {l: {"mean": mean([figure(points[n], l)["mean"] for n in runs_a]),
+                      "stderr": math.sqrt(sum(figure(points[n], l)["stderr"] ** 2 for n in runs_a)) / len(runs_a)}
+                  for l in labels + ["power"]}
+            pa["power_stderr"], pa["power"] = pa["power"]["stderr"], pa["power"]["mean"]
+            a = " + ".join(runs_a)
+            print(f"| {a} / {b} | " + cells(compare(what, a, b, "0", 0, pa), labels + ["power"]) + " |")
     halves = {}
     for name in [a for _, a, _ in F3_LONG] + [b for _, _, b in F3_LONG if "sample9" in b]:
         if name not in points:
@@ -199,12 +208,12 @@ def f3_friction(points, runs):
         print("\n| 2nd half / 1st half | " + " | ".join(labels) + " | drive power |")
         print("|---|" + "---|" * (len(labels) + 1))
         print(f"| {name} | " + cells(drift, labels + ["power"]) + " |")
-    print("\n| 1.0 / 0.8 Nc, the 1.0 Nc run of 3 + 9 revolutions | window | 0.8 Nc reference | " + " | ".join(labels) +
-          " | drive power |")
-    print("|---|---|---|" + "---|" * (len(labels) + 1))
-    for mu, a, b in F3_LONG:
-        if a not in halves or b not in points:
-            continue
+    long = [(mu, a, b) for mu, a, b in F3_LONG if a in halves and b in points]
+    if long:
+        print("\n| 1.0 / 0.8 Nc, the 1.0 Nc run of 3 + 9 revolutions | window | 0.8 Nc reference | " + " | ".join(labels) +
+              " | drive power |")
+        print("|---|---|---|" + "---|" * (len(labels) + 1))
+    for mu, a, b in long:
         for what in ("all", "first half", "second half"):
             ref, on = (halves[b][what], f"{b}, {what}") if b in halves else (points[b], f"{b}, all")
             row = compare(f"F3 1.0 Nc / 0.8 Nc, slice 120 mm, mu {mu}: {what} of 9 sampled revolutions / {on}",
