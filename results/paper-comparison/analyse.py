@@ -118,9 +118,9 @@ F3_CHECKS = [  # what, point, reference: the slice against the whole pot at 1.0 
     ("check: the mean of the two seeds' slices / whole pot", ("tumbling-1.0Nc-slice120-warm3",
      "tumbling-1.0Nc-slice120-warm3-seed2"), "tumbling-1.0Nc-whole-warm3"),
 ]
-F3_LONG = [  # mu, 1.0 Nc run of 3 + 9 revolutions, 0.8 Nc reference (its 3 + 9 run at mu 0.8, else the 3 + 3 one)
-    (0.3, "tumbling-1.0Nc-slice120-warm3-sample9-mu0.3", "tumbling-0.8Nc-slice120-warm3-mu0.3"),
-    (0.5, "tumbling-1.0Nc-slice120-warm3-sample9-mu0.5", "tumbling-0.8Nc-slice120-warm3-mu0.5"),
+F3_LONG = [  # mu, the 1.0 Nc and 0.8 Nc runs of 3 + 9 revolutions
+    (0.3, "tumbling-1.0Nc-slice120-warm3-sample9-mu0.3", "tumbling-0.8Nc-slice120-warm3-sample9-mu0.3"),
+    (0.5, "tumbling-1.0Nc-slice120-warm3-sample9-mu0.5", "tumbling-0.8Nc-slice120-warm3-sample9-mu0.5"),
     (0.8, "tumbling-1.0Nc-slice120-warm3-sample9", "tumbling-0.8Nc-slice120-warm3-sample9"),
 ]
 
@@ -183,7 +183,7 @@ def f3_friction(points, runs):
             a = " + ".join(runs_a)
             print(f"| {a} / {b} | " + cells(compare(what, a, b, "0", 0, pa), labels + ["power"]) + " |")
     halves = {}
-    for name in [a for _, a, _ in F3_LONG] + [b for _, _, b in F3_LONG if "sample9" in b]:
+    for name in [n for _, a, b in F3_LONG for n in (a, b)]:
         if name not in points:
             continue
         p = points[name]
@@ -202,23 +202,23 @@ def f3_friction(points, runs):
         print("|---|" + "---|" * (len(labels) + 1))
         for i, rev in enumerate(zip(*[merged(p[l]["batches"], k) for l in labels] + [merged(power, k)])):
             print(f"| {i + 1} | " + " | ".join(f"{v:.2f}" for v in rev[:-1]) + f" | {rev[-1]:.1f} |")
-        drift = compare(f"F3 drift: {name}, second half / first half of {len(power) // k} sampled revolutions "
-                        f"({h} batches each)", name, name, "0 if stationary", 0,
-                        halves[name]["second half"], halves[name]["first half"])
-        print("\n| 2nd half / 1st half | " + " | ".join(labels) + " | drive power |")
+    if halves:
+        print("\n| F3 drift, 2nd half / 1st half of the sampled window | " + " | ".join(labels) + " | drive power |")
         print("|---|" + "---|" * (len(labels) + 1))
+    for name in halves:
+        h = points[name]["batches"] // 2
+        drift = compare(f"F3 drift: {name}, second half / first half of the sampled window ({h} batches each)",
+                        name, name, "0 if stationary", 0, halves[name]["second half"], halves[name]["first half"])
         print(f"| {name} | " + cells(drift, labels + ["power"]) + " |")
-    long = [(mu, a, b) for mu, a, b in F3_LONG if a in halves and b in points]
+    long = [(mu, a, b) for mu, a, b in F3_LONG if a in halves and b in halves]
     if long:
-        print("\n| 1.0 / 0.8 Nc, the 1.0 Nc run of 3 + 9 revolutions | window | 0.8 Nc reference | " + " | ".join(labels) +
-              " | drive power |")
-        print("|---|---|---|" + "---|" * (len(labels) + 1))
+        print("\n| 1.0 / 0.8 Nc, both 3 + 9 revolutions | window | " + " | ".join(labels) + " | drive power |")
+        print("|---|---|" + "---|" * (len(labels) + 1))
     for mu, a, b in long:
         for what in ("all", "first half", "second half"):
-            ref, on = (halves[b][what], f"{b}, {what}") if b in halves else (points[b], f"{b}, all")
-            row = compare(f"F3 1.0 Nc / 0.8 Nc, slice 120 mm, mu {mu}: {what} of 9 sampled revolutions / {on}",
-                          a, b, "< 0 (a drop)", -1, halves[a][what], ref)
-            print(f"| mu {mu} | {what} | {on} | " + cells(row, labels + ["power"]) + " |")
+            row = compare(f"F3 1.0 Nc / 0.8 Nc, slice 120 mm, mu {mu}, 3 + 9 revolutions: {what} of the sampled window",
+                          a, b, "< 0 (a drop)", -1, halves[a][what], halves[b][what])
+            print(f"| mu {mu} | {what} | " + cells(row, labels + ["power"]) + " |")
     return rows
 
 
