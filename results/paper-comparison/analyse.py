@@ -83,7 +83,8 @@ def load(runs):
                             ("swing_power_batches", [b.get("swing_power", 0.0) for b in s["batches"]]),
                             ("total_power", [b["power"] + b.get("swing_power", 0.0) for b in s["batches"]])):
             st = statistics(merged(series, merge)) if any(series) else None
-            p[key] = {k: st[k] for k in ("mean", "stderr", "stderr_pairs")} if st else None
+            keep = ("mean", "stderr", "stderr_pairs") + (("batches",) if key == "total_power" else ())  # for E_W per watt
+            p[key] = {k: st[k] for k in keep} if st else None
         # The quarter batches themselves (normal E_W, drive power): at a rocking run's turning
         # points (odd quarters, phases 0.21-0.46 and 0.71-0.96) and through horizontal (even).
         q = [b["specific_impact_energy_normal"] for b in s["batches"]]
@@ -297,6 +298,12 @@ def amplitude_sensitivity(points):
             row[key] = p[key]
         d, e = ratio(p["total_power"], ref["total_power"])
         row["total_power"] = dict(p["total_power"], relative_difference=d, stderr_difference=e)
+        # E_W per watt of drive + swing, batch by batch, against the tumbling run's
+        row["per_watt_relative"] = {}
+        for _, l in DEFINITIONS:
+            per_watt = [statistics([x / w for x, w in zip(q[l]["batches"], q["total_power"]["batches"])]) for q in (p, ref)]
+            d, e = ratio(*per_watt)
+            row["per_watt_relative"][l] = {"relative_difference": d, "stderr_difference": e}
         row["quarters"] = p["quarters"]
         rows.append(row)
     rng = random.Random(1)
@@ -346,6 +353,12 @@ def print_amplitude_sensitivity(a):
               f" | {r['swing_power_batches']['mean']:.2f} +- {r['swing_power_batches']['stderr']:.2f}"
               f" | {tp['mean']:.1f} +- {tp['stderr']:.1f} ({100 * tp['relative_difference']:+.1f} +- {100 * tp['stderr_difference']:.1f} %)"
               f" | {q['normal_odd']:.2f} / {q['normal_even']:.2f}; {q['power_odd']:.0f} / {q['power_even']:.0f} |")
+    print("\nE_W per watt of drive + swing, rocking / tumbling - 1:\n\n| amplitude [deg] | " +
+          " | ".join(l for _, l in DEFINITIONS) + " |\n|---|" + "---|" * len(DEFINITIONS))
+    for r in a["rows"]:
+        print(f"| {r['amplitude_deg']:g} | " + " | ".join(
+            f"{100 * r['per_watt_relative'][l]['relative_difference']:+.1f} +- {100 * r['per_watt_relative'][l]['stderr_difference']:.1f} %"
+            for _, l in DEFINITIONS) + " |")
     print(f"\nINVERSE ESTIMATE ({a['note']}): amplitude [deg] at which rocking / tumbling - 1 reaches the target,"
           " first interval (0 deg anchor to the smallest measured amplitude) linear in A or in A^2")
     print("\n| definition | target | linear in A | in A^2 on the first interval |")
