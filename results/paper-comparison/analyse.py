@@ -119,6 +119,7 @@ F3_CHECKS = [  # what, point, reference: the slice against the whole pot at 1.0 
     ("check: the mean of the two seeds' slices / whole pot", ("tumbling-1.0Nc-slice120-warm3",
      "tumbling-1.0Nc-slice120-warm3-seed2"), "tumbling-1.0Nc-whole-warm3"),
 ]
+F3_LONGEST = "tumbling-1.0Nc-slice120-warm3-sample30"  # mu 0.8, 3 + 30 revolutions: where the drift goes
 F3_LONG = [  # mu, the 1.0 Nc and 0.8 Nc runs of 3 + 9 revolutions
     (0.3, "tumbling-1.0Nc-slice120-warm3-sample9-mu0.3", "tumbling-0.8Nc-slice120-warm3-sample9-mu0.3"),
     (0.5, "tumbling-1.0Nc-slice120-warm3-sample9-mu0.5", "tumbling-0.8Nc-slice120-warm3-sample9-mu0.5"),
@@ -183,21 +184,22 @@ def f3_friction(points, runs):
             pa["power_stderr"], pa["power"] = pa["power"]["stderr"], pa["power"]["mean"]
             a = " + ".join(runs_a)
             print(f"| {a} / {b} | " + cells(compare(what, a, b, "0", 0, pa), labels + ["power"]) + " |")
+    def powers(name):  # the drive power of each batch
+        return [b["power"] for b in json.load(open(os.path.join(runs, name, "summary.json")))["batches"]]
+
+    def window(name, part):  # a run's figures over part of its batches
+        w = {l: statistics(part(points[name][l]["batches"])) for l in labels}
+        pw = statistics(part(powers(name)))
+        w["power"], w["power_stderr"] = pw["mean"], pw["stderr"]
+        return w
+
     halves = {}
-    for name in [n for _, a, b in F3_LONG for n in (a, b)]:
+    for name in [n for _, a, b in F3_LONG for n in (a, b)] + [F3_LONGEST]:
         if name not in points:
             continue
-        p = points[name]
-        power = [b["power"] for b in json.load(open(os.path.join(runs, name, "summary.json")))["batches"]]
+        p, power = points[name], powers(name)
         k, h = p["batches_per_revolution"], p["batches"] // 2  # the halves of the window, as in load's drift
-
-        def window(part):
-            w = {l: statistics(part(p[l]["batches"])) for l in labels}
-            pw = statistics(part(power))
-            w["power"], w["power_stderr"] = pw["mean"], pw["stderr"]
-            return w
-
-        halves[name] = {"all": p, "first half": window(lambda x: x[:h]), "second half": window(lambda x: x[-h:])}
+        halves[name] = {"all": p, "first half": window(name, lambda x: x[:h]), "second half": window(name, lambda x: x[-h:])}
         print(f"\nF3 drift: {name}, 3 warm-up + {len(power) // k} sampled revolutions; means of each revolution ({k} batches)")
         print("\n| sampled revolution | " + " | ".join(labels) + " | drive power [W] |")
         print("|---|" + "---|" * (len(labels) + 1))
@@ -220,6 +222,18 @@ def f3_friction(points, runs):
             row = compare(f"F3 1.0 Nc / 0.8 Nc, slice 120 mm, mu {mu}, 3 + 9 revolutions: {what} of the sampled window",
                           a, b, "< 0 (a drop)", -1, halves[a][what], halves[b][what])
             print(f"| mu {mu} | {what} | " + cells(row, labels + ["power"]) + " |")
+    a, b = F3_LONGEST, F3_LONG[-1][2]
+    if a in points and b in points:  # where the drift goes: blocks of 3 revolutions against the 0.8 Nc 3 + 9 run
+        k = 3 * points[a]["batches_per_revolution"]
+        print(f"\n| {a}: sampled revolutions | " + " | ".join(labels) + " | drive power |")
+        print("|---|" + "---|" * (len(labels) + 1))
+        for i in range(0, points[a]["batches"] - k + 1, k):
+            block = window(a, lambda x: x[i:i + k])
+            row = compare(f"F3 1.0 Nc, sampled revolutions {i // k * 3 + 1}-{i // k * 3 + 3} / 0.8 Nc (3 + 9, all), mu 0.8",
+                          a, b, "< 0 (a drop)", -1, block, points[b])
+            print(f"| {i // k * 3 + 1}-{i // k * 3 + 3} | " + " | ".join(
+                f"{block[l]['mean']:.2f} +- {block[l]['stderr']:.2f} ({100 * row[l]['relative_difference']:+.1f} %)"
+                for l in labels) + f" | {block['power']:.1f} ({100 * row['power']['relative_difference']:+.1f} %) |")
     return rows
 
 
