@@ -120,6 +120,7 @@ F3_CHECKS = [  # what, point, reference: the slice against the whole pot at 1.0 
      "tumbling-1.0Nc-slice120-warm3-seed2"), "tumbling-1.0Nc-whole-warm3"),
 ]
 F3_LONGEST = "tumbling-1.0Nc-slice120-warm3-sample30"  # mu 0.8, 3 + 30 revolutions: where the drift goes
+F3_SEED2 = ["tumbling-1.0Nc-slice120-warm3-sample9-mu0.3-seed2", "tumbling-1.0Nc-slice120-warm3-sample9-mu0.5-seed2"]
 F3_LONG = [  # mu, the 1.0 Nc and 0.8 Nc runs of 3 + 9 revolutions
     (0.3, "tumbling-1.0Nc-slice120-warm3-sample9-mu0.3", "tumbling-0.8Nc-slice120-warm3-sample9-mu0.3"),
     (0.5, "tumbling-1.0Nc-slice120-warm3-sample9-mu0.5", "tumbling-0.8Nc-slice120-warm3-sample9-mu0.5"),
@@ -194,7 +195,7 @@ def f3_friction(points, runs):
         return w
 
     halves = {}
-    for name in [n for _, a, b in F3_LONG for n in (a, b)] + [F3_LONGEST]:
+    for name in [n for _, a, b in F3_LONG for n in (a, b)] + F3_SEED2 + [F3_LONGEST]:
         if name not in points:
             continue
         p, power = points[name], powers(name)
