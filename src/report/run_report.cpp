@@ -269,7 +269,7 @@ void add_spectra(ReportDocument& doc, Figures& fig, const Records& chosen) {
   if (with.empty()) return;
   doc.heading("Collision-energy spectra");
   doc.figure(fig.draw("spectra", spectra(with, names)),
-             "Collisions per second by impact energy (4 bins per decade; normal impact speed unless the study says full)");
+             "Collisions per second by impact energy (4 bins per decade; the impact speed of the study's run.impact_speed, normal unless it says full or full_once)");
 }
 
 enum class Calibration { illustrative, measured, not_used };
