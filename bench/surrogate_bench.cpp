@@ -15,6 +15,8 @@
 //   build/bench/surrogate_bench [--seeds 20] [--grid results/surrogate-grid/grid.csv] [--refine FILE] [--replay pchip] [--csv out.csv]
 //                               [--methods eqi,aei,nei,ei,LN_BOBYQA,LN_COBYLA,GN_DIRECT_L,random]
 //                               [--problems mill,valley,two,narrow,DEM] [--trace] [--no-timing]
+//   build/bench/surrogate_bench --grid FILE [--refine FILE] --at FILE: designs measured between the nodes
+//                               against both replays (multilinear and PCHIP), in standard deviations
 // Beside the regret, each table gives the median regret of the best design evaluated (by its true
 // value): a perfect recommendation's, so that the search's failures are told from the answer's.
 #include <algorithm>
@@ -207,6 +209,7 @@ int main(int argc, char** argv) {
   int seeds = 20;
   std::string grid_file, refine_file, csv_file, method_list = "eqi,aei,nei,ei,LN_BOBYQA,LN_COBYLA,GN_DIRECT_L,random";
   std::string problem_filter;  // comma-separated prefixes of problem names (empty: all)
+  std::string at_file;         // designs measured between the grid's nodes (grid format): both replays there
   bool timing = true, trace = false;
   bench::Interpolation replay = bench::Interpolation::multilinear;
   std::vector<int> budgets;  // the numbers of evaluations tabulated (--budgets 10,20,...; ascending)
@@ -227,13 +230,40 @@ int main(int argc, char** argv) {
     }
     else if (a == "--trace") trace = true;
     else if (a == "--problems" && i + 1 < argc) problem_filter = argv[++i];
+    else if (a == "--at" && i + 1 < argc) at_file = argv[++i];
     else {
-      std::fprintf(stderr, "usage: surrogate_bench [--seeds N] [--grid FILE] [--refine FILE] [--replay multilinear|pchip] [--budgets 10,20,...] [--csv FILE] [--methods a,b,...] [--problems mill,valley,two,narrow,DEM] [--trace] [--no-timing]\n");
+      std::fprintf(stderr, "usage: surrogate_bench [--seeds N] [--grid FILE] [--refine FILE] [--replay multilinear|pchip] [--budgets 10,20,...] [--csv FILE] [--methods a,b,...] [--problems mill,valley,two,narrow,DEM] [--trace] [--no-timing] [--grid FILE --at FILE]\n");
       return 2;
     }
   }
   std::vector<std::string> methods;
   for (std::stringstream ss(method_list); std::getline(ss, method_list, ',');) methods.push_back(method_list);
+
+  // --at FILE (with --grid): designs measured between the nodes, against what each replay puts
+  // there; the truth between nodes is what the two replays disagree on.
+  if (!at_file.empty()) {
+    try {
+      const auto coarse = bench::read_grid_nodes(grid_file);
+      const auto fine = refine_file.empty() ? std::vector<bench::GridNode>{} : bench::read_grid_nodes(refine_file);
+      const bench::GridReplay linear(coarse, fine), smooth(coarse, fine, bench::Interpolation::pchip);
+      std::printf("| ball, fin, J, N/Nc | measured [s] | multilinear | (measured - it) / sd | PCHIP | (measured - it) / sd |\n|---|---|---|---|---|---|\n");
+      double chi_linear = 0, chi_smooth = 0;
+      const auto nodes = bench::read_grid_nodes(at_file);
+      for (const auto& n : nodes) {
+        const double l = linear.objective(n.x), m = smooth.objective(n.x);
+        const double zl = std::log(n.objective / l) / n.log_sd, zm = std::log(n.objective / m) / n.log_sd;
+        chi_linear += zl * zl;
+        chi_smooth += zm * zm;
+        std::printf("| %.0f mm, %.2f mm, %.2f, %.3f | %.0f +- %.1f %% | %.0f | %+.1f | %.0f | %+.1f |\n", n.x[0] * 1e3, n.x[1] * 1e3,
+                    n.x[2], n.x[3], n.objective, 100 * n.log_sd, l, zl, m, zm);
+      }
+      std::printf("\nsum of squared deviations over %zu designs: multilinear %.1f, PCHIP %.1f\n", nodes.size(), chi_linear, chi_smooth);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "surrogate_bench --at: %s\n", e.what());
+      return 2;
+    }
+    return 0;
+  }
 
   const study::Study base = mill_space();
   std::vector<Problem> problems = {{"mill-like, 2 % noise", 0.02, mill_like, nullptr},
