@@ -235,6 +235,9 @@ def f3_friction(points, runs):
             print(f"| {i // k * 3 + 1}-{i // k * 3 + 3} | " + " | ".join(
                 f"{block[l]['mean']:.2f} +- {block[l]['stderr']:.2f} ({100 * row[l]['relative_difference']:+.1f} %)"
                 for l in labels) + f" | {block['power']:.1f} ({100 * row['power']['relative_difference']:+.1f} %) |")
+        row = compare("F3 1.0 Nc, second half of 30 sampled revolutions / 0.8 Nc (3 + 9, all), mu 0.8", a, b, "< 0 (a drop)", -1,
+                      halves[a]["second half"], points[b])
+        print("| second half / 0.8 Nc | " + cells(row, labels + ["power"]) + " |")
     return rows
 
 
