@@ -1,7 +1,8 @@
 #pragma once
 // A recorded DEM response replayed as a function of the design (surrogate_bench --grid): the
-// grinding time by multilinear interpolation in ln(time) between measured designs, and each
-// design's relative noise by multilinear interpolation of the nodes' own.
+// grinding time by interpolation in ln(time) between measured designs (multilinear, or PCHIP:
+// `Interpolation` below), and each design's relative noise by multilinear interpolation of the
+// nodes' own.
 //
 // The coarse grid is a full factorial (ball size x fin height x J x N/Nc; results/surrogate-grid).
 // A refinement (--refine, results/surrogate-grid-refined) is a full factorial of one ball size
@@ -63,6 +64,12 @@ inline double pchip(const std::vector<double>& x, const std::vector<double>& y, 
          (s3 - s2) * hi * slope(i + 1);
 }
 
+// The cell [v[i], v[i+1]] of axis v (at least two nodes) that holds x, clamped to the axis.
+inline int cell_of(const std::vector<double>& v, double x) {
+  const int i = static_cast<int>(std::upper_bound(v.begin(), v.end(), x) - v.begin()) - 1;
+  return std::clamp(i, 0, static_cast<int>(v.size()) - 2);
+}
+
 // One measured design: ball diameter, fin height, fill, speed fraction; grinding time (s) and the
 // relative standard deviation of its DEM noise.
 struct GridNode {
@@ -105,7 +112,7 @@ struct Lattice {
   // ln(time) by PCHIP along fin height, then fill, then speed (each pass over the nodes of the
   // other axes it needs).
   double pchip_ln(const std::array<double, 4>& x) const {
-    if (std::find(axes[0].begin(), axes[0].end(), x[0]) == axes[0].end()) throw std::runtime_error("a ball size the grid does not hold");
+    if (!holds_size(x[0])) throw std::runtime_error("a ball size the grid does not hold");
     std::array<double, 4> key{x[0], 0, 0, 0};
     const std::function<double(int)> along = [&](int a) -> double {
       if (a == 4) return std::log(value.at(key).first);
@@ -120,9 +127,7 @@ struct Lattice {
         y.push_back(along(a + 1));
       }
       const double t = std::clamp(x[a], v.front(), v.back());
-      const int i = std::clamp(static_cast<int>(std::upper_bound(v.begin(), v.end(), t) - v.begin()) - 1, 0,
-                               static_cast<int>(v.size()) - 2);
-      return pchip(v, y, i, t);
+      return pchip(v, y, cell_of(v, t), t);
     };
     return along(1);
   }
@@ -137,8 +142,7 @@ struct Lattice {
     for (int a = 1; a < 4; ++a) {
       const auto& v = axes[a];
       if (v.size() == 1) continue;
-      int i = static_cast<int>(std::upper_bound(v.begin(), v.end(), x[a]) - v.begin()) - 1;
-      i = std::clamp(i, 0, static_cast<int>(v.size()) - 2);
+      const int i = cell_of(v, x[a]);
       lo[a] = i;
       t[a] = std::clamp((x[a] - v[i]) / (v[i + 1] - v[i]), 0.0, 1.0);
     }
