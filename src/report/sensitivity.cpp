@@ -7,6 +7,7 @@
 
 #include "io/journal.h"
 #include "io/record_json.h"
+#include "mill/impact_ledger.h"
 #include "report/charts.h"
 #include "report/resolved_study.h"
 
@@ -108,19 +109,23 @@ std::vector<Reranking> rerankings(const SummaryInput& in) {
   // The other readings of the impact speed: every definition a record carries.
   st.relation = relation;
   const std::string used = impact_speed_of(in);
-  const auto reading = [](const study::Measurement& m, const std::string& speed) -> const mill::Estimate& {
-    return speed == "full" ? m.specific_impact_energy_full
-           : speed == "full_once" ? m.specific_impact_energy_full_once
-                                  : m.specific_impact_energy_normal;
+  const auto reading = [](const study::Measurement& m, mill::ImpactSpeed speed) -> const mill::Estimate& {
+    switch (speed) {
+      case mill::ImpactSpeed::full: return m.specific_impact_energy_full;
+      case mill::ImpactSpeed::full_once: return m.specific_impact_energy_full_once;
+      case mill::ImpactSpeed::normal: break;
+    }
+    return m.specific_impact_energy_normal;
   };
-  for (const std::string other : {"normal", "full", "full_once"}) {
+  for (const mill::ImpactSpeed speed : {mill::ImpactSpeed::normal, mill::ImpactSpeed::full, mill::ImpactSpeed::full_once}) {
+    const std::string other = mill::impact_speed_name(speed);
     if (other == used) continue;
     Reranking x;
     x.condition = "E_W with the " + other + " impact speed (the study used the " + used + " one)";
     std::vector<Scored> s;
     int missing = 0;
     for (const auto* r : competitors) {
-      const mill::Estimate& e = reading(*r->measured, other);
+      const mill::Estimate& e = reading(*r->measured, speed);
       if (!(e.mean > 0) || !std::isfinite(e.mean)) {
         ++missing;
         continue;
