@@ -93,29 +93,25 @@ TEST(GaussianProcess, LikelihoodGradientMatchesFiniteDifferences) {
     Eigen::VectorXd theta(shared >= 0 ? 6 : 5);
     theta.head(5) << std::log(0.3), std::log(0.8), std::log(2.0), std::log(1.3), std::log(0.05);
     if (shared >= 0) theta(5) = std::log(0.7);
-    Eigen::VectorXd g;
-    gp_log_marginal_likelihood(X, y, noise, theta, &g, shared);
-    for (int j = 0; j < theta.size(); ++j) {
-      Eigen::VectorXd up = theta, down = theta;
-      up(j) += 1e-6;
-      down(j) -= 1e-6;
-      const double fd = (gp_log_marginal_likelihood(X, y, noise, up, nullptr, shared) -
-                         gp_log_marginal_likelihood(X, y, noise, down, nullptr, shared)) / 2e-6;
-      EXPECT_NEAR(g(j), fd, 1e-5 * std::max(1.0, std::abs(fd))) << "component " << j << ", shared " << shared;
-    }
+    // The analytic gradient against central differences, component by component.
+    const auto expect_gradient = [&](const Eigen::VectorXd& t, const char* label) {
+      Eigen::VectorXd g;
+      gp_log_marginal_likelihood(X, y, noise, t, &g, shared);
+      for (int j = 0; j < t.size(); ++j) {
+        Eigen::VectorXd up = t, down = t;
+        up(j) += 1e-6;
+        down(j) -= 1e-6;
+        const double fd = (gp_log_marginal_likelihood(X, y, noise, up, nullptr, shared) -
+                           gp_log_marginal_likelihood(X, y, noise, down, nullptr, shared)) / 2e-6;
+        EXPECT_NEAR(g(j), fd, 1e-5 * std::max(1.0, std::abs(fd))) << label << "component " << j << ", shared " << shared;
+      }
+    };
+    expect_gradient(theta, "");
     // With the inputs warped: (ln a, ln b) of each input but the shared one, away from the identity.
     Eigen::VectorXd tw(theta.size() + (shared >= 0 ? 4 : 6));
     tw.head(theta.size()) = theta;
     for (long k = theta.size(); k < tw.size(); ++k) tw(k) = 0.3 * std::sin(1.7 * static_cast<double>(k));
-    gp_log_marginal_likelihood(X, y, noise, tw, &g, shared);
-    for (int j = 0; j < tw.size(); ++j) {
-      Eigen::VectorXd up = tw, down = tw;
-      up(j) += 1e-6;
-      down(j) -= 1e-6;
-      const double fd = (gp_log_marginal_likelihood(X, y, noise, up, nullptr, shared) -
-                         gp_log_marginal_likelihood(X, y, noise, down, nullptr, shared)) / 2e-6;
-      EXPECT_NEAR(g(j), fd, 1e-5 * std::max(1.0, std::abs(fd))) << "warped, component " << j << ", shared " << shared;
-    }
+    expect_gradient(tw, "warped, ");
   }
 }
 
