@@ -35,7 +35,7 @@ struct OptimizerSettings {
   // Surrogate only.
   int initial_designs = 0;      // space-filling start (Latin hypercube); 0: 2 (d + 1), d = dimensions
   int batch_size = 1;           // designs proposed before the results of the previous ones (in flight)
-  std::string acquisition = "eqi";  // "ei", "aei", "eqi" or "nei" (optimizer/acquisition.h)
+  std::string acquisition = "nei";  // "ei", "aei", "eqi" or "nei" (optimizer/acquisition.h)
   bool cost_aware = true;       // expected improvement per predicted unit of work (cost cooling)
   // Stop exploring when the largest expected improvement is below this fraction of the noise
   // standard deviation (0: run the whole budget).

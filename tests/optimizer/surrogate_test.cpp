@@ -102,10 +102,13 @@ TEST(Surrogate, SolvesANoisyQuadraticToWithinItsNoise) {
 }
 
 // The bound on replicates: on a noisy (4 %) bowl whose minimum lies on two bounds, as the
-// recorded DEM grid's does, eqi without it kept sampling beside its incumbent (21 of the 38
-// records within 0.02 of one design); with it, 8.
-TEST(Surrogate, DoesNotKeepReplicatingItsIncumbent) {
-  const study::Study s = quadratic_study(38);
+// recorded DEM grid's does, the most records within 0.02 of one design of the 38 were, without
+// the bound, 22 (ei), 7 (aei), 12 (eqi) and 1 (nei); with it 5, 4, 8 and 2. So ei and eqi need
+// the bound; nei does not chase its incumbent by itself. Every acquisition is held to it.
+class ReplicateBound : public ::testing::TestWithParam<const char*> {};
+TEST_P(ReplicateBound, DoesNotKeepReplicatingItsIncumbent) {
+  study::Study s = quadratic_study(38);
+  s.optimizer.acquisition = GetParam();
   const double noise = 0.04;
   ProposalContext ctx;
   ctx.study = &s;
@@ -131,6 +134,7 @@ TEST(Surrogate, DoesNotKeepReplicatingItsIncumbent) {
   }
   EXPECT_LE(cluster, 10) << "records within 0.02 of one design";
 }
+INSTANTIATE_TEST_SUITE_P(Surrogate, ReplicateBound, ::testing::Values("ei", "aei", "eqi", "nei"));
 
 TEST(Surrogate, ProposalsAreAFunctionOfTheRecordsAndTheSeed) {
   const study::Study s = quadratic_study(20);
