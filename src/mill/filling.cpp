@@ -45,6 +45,7 @@ void for_each_lattice_site(const PotGeometry& pot, double spacing, double cleara
           if (std::hypot(c.x(), c.y()) > R - clearance || std::abs(c.z()) > half - clearance) continue;
           bool clear = true;
           if (pot.fins.present()) {
+            // Each fin's box: every profile lies within it (pot_geometry.h).
             for (int k = 0; k < pot.fins.count && clear; ++k) {
               const double ang = pot.fin_angle(k);
               const double radial = std::cos(ang) * c.x() + std::sin(ang) * c.y();

@@ -27,9 +27,9 @@ struct PotFrame {
   double w(double x, double y, double z) const { return q02 * x + q12 * y + q22 * z; }
 };
 
-// A fin is a box from R - height outwards, width wide: a ball can touch it only within r of its
-// inner face and of its sides (the tests of PotWalls::add_contacts_beyond_shell), here in world
-// coordinates and widened by `margin`.
+// A fin is a box from R - height outwards, width wide (every profile lies within it): a ball can
+// touch it only within r of its inner face and of its sides (the tests of
+// PotWalls::add_contacts_beyond_shell), here in world coordinates and widened by `margin`.
 struct FinFrame {
   double ux, uy, uz, sx, sy, sz, inner, side;  // the fin's radial (u) and tangential (s) directions
   FinFrame(const PotFrame& f, double cs, double sn, const Fins& fins, double R, double margin)

@@ -22,6 +22,7 @@
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
+#include <type_traits>
 #include <vector>
 
 #include "dem/ball_travel.h"
@@ -55,8 +56,8 @@ class PotWalls {
   // screen_reach [m]: see above; 0 screens at every evaluation.
   PotWalls(const PotGeometry& pot, const PotMotion& motion, const dem::ContactParams& ball_wall, std::size_t balls,
            int threads, double screen_reach)
-      : pot_(pot), motion_(motion), params_(ball_wall), screen_reach_(screen_reach), screen_(pot), power_(threads),
-        near_(threads) {
+      : pot_(pot), fin_prism_(fin_prism(pot.fins, pot.radius(), pot.periodic ? 1e9 : 0.5 * pot.length)),
+        motion_(motion), params_(ball_wall), screen_reach_(screen_reach), screen_(pot), power_(threads), near_(threads) {
     if (!(screen_reach >= 0.0) || !std::isfinite(screen_reach))
       throw std::invalid_argument("pot screen reach must be >= 0 and finite, in m");
     history_.resize(balls, first_fin_slot + (HasFins ? pot.fins.count : 0));
@@ -156,12 +157,22 @@ class PotWalls {
       if (batch.law.size == dem::SurfaceBatch::capacity) flush<Law>(batch, p, dt, thread, sink);
     }
     const PotFrame f(pose_.orientation);
-    for (std::size_t b = 0; b < beyond; ++b) {
-      const std::size_t m = near.beyond[b], i = lo + near.index[m];
-      if (!batch.has_room(slots)) flush<Law>(batch, p, dt, thread, sink);
-      const Vec3 c(f.u(p.x[i], p.y[i], p.z[i]), f.v(p.x[i], p.y[i], p.z[i]), f.w(p.x[i], p.y[i], p.z[i]));
-      if (!add_contacts_beyond_shell(i, c, (sort[m] & 1) != 0, p, batch) && escaped == dem::no_particle)
-        escaped = i;
+    // The fins' profile picked once, outside the loop: the box's loop holds no prism code.
+    const auto each_beyond = [&](auto prism) {
+      for (std::size_t b = 0; b < beyond; ++b) {
+        const std::size_t m = near.beyond[b], i = lo + near.index[m];
+        if (!batch.has_room(slots)) flush<Law>(batch, p, dt, thread, sink);
+        const Vec3 c(f.u(p.x[i], p.y[i], p.z[i]), f.v(p.x[i], p.y[i], p.z[i]), f.w(p.x[i], p.y[i], p.z[i]));
+        if (!add_contacts_beyond_shell<decltype(prism)::value>(i, c, (sort[m] & 1) != 0, p, batch) &&
+            escaped == dem::no_particle)
+          escaped = i;
+      }
+    };
+    if constexpr (HasFins) {
+      if (!pot_.fins.is_box()) each_beyond(std::true_type{});
+      else each_beyond(std::false_type{});
+    } else {
+      each_beyond(std::false_type{});
     }
     flush<Law>(batch, p, dt, thread, sink);
   }
@@ -259,7 +270,8 @@ class PotWalls {
 
   // Adds ball i's contacts with the end plates and fins (centre c in the pot frame) to the batch,
   // and forgets the springs of surfaces it has left, the shell's too unless `on_shell`; false
-  // when the ball has left the pot.
+  // when the ball has left the pot. `Prism`: the fins are fin_prism_, else boxes.
+  template <bool Prism>
   bool add_contacts_beyond_shell(std::size_t i, const Vec3& c, bool on_shell, const dem::Particles& p,
                                  dem::SurfaceBatch& batch) {
     const Mat3& Q = pose_.orientation;
@@ -283,8 +295,9 @@ class PotWalls {
     else release(base + 1);
     if (!pot_.periodic && dem::plane_contact(c, r, -Vec3::UnitZ(), -half_length, sc)) apply(sc, base + 2, ContactKind::ball_wall);
     else release(base + 2);
-    // Fins: boxes in each fin's own frame (u radial, s tangential, z axial), reaching into the
-    // shell so that only their inner face, sides, edges and corners can be touched.
+    // Fins: boxes (or their profile's prisms) in each fin's own frame (u radial, s tangential, z
+    // axial), reaching into the shell so that only their inner face, sides, edges and corners
+    // can be touched.
     if constexpr (HasFins) {
       const double hw = 0.5 * pot_.fins.width;
       const double fin_end = pot_.periodic ? 1e9 : half_length;  // a periodic slice's fins never end
@@ -295,8 +308,10 @@ class PotWalls {
         const double cs = fin_cos[k], sn = fin_sin[k];
         const double u = cs * c.x() + sn * c.y(), s = -sn * c.x() + cs * c.y();
         // Beyond r of the fin's inner face or of its sides box_contact finds nothing either.
+        // Every profile lies within the box, so the same holds for it.
         const bool beside = u > lo.x() - r && std::abs(s) < hw + r;
-        if (beside && dem::box_contact(Vec3(u, s, c.z()), r, lo, hi, sc)) {
+        if (beside && (Prism ? dem::prism_contact(Vec3(u, s, c.z()), r, fin_prism_, sc)
+                             : dem::box_contact(Vec3(u, s, c.z()), r, lo, hi, sc))) {
           // Back to the pot frame: rotate by the fin angle.
           const Vec3 n(cs * sc.normal.x() - sn * sc.normal.y(), sn * sc.normal.x() + cs * sc.normal.y(), sc.normal.z());
           const Vec3 q(cs * sc.point.x() - sn * sc.point.y(), sn * sc.point.x() + cs * sc.point.y(), sc.point.z());
@@ -310,6 +325,7 @@ class PotWalls {
   }
 
   const PotGeometry pot_;
+  const dem::RoundedPrism fin_prism_;  // a fin in its frame, for the profiles other than the box
   PotMotion motion_;
   const dem::ContactParams params_;
   const double screen_reach_;

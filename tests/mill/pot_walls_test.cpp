@@ -120,8 +120,9 @@ TEST(PotWalls, ShellContactsAreThoseOfTheContactGeometryInAnyPose) {
 
 // The pot's fins and end plates as plain geometry, in the world frame for the pose `q` (pot frame
 // -> world), written apart from PotWalls: each end plate a plane through the pot axis' end, each
-// fin the slab {u >= R - h, |s| <= w/2} in its own radial (u) and tangential (s) directions (a
-// centre inside the pot never reaches the slab's far side). The shell as in
+// box fin the slab {u >= R - h, |s| <= w/2} in its own radial (u) and tangential (s) directions (a
+// centre inside the pot never reaches the slab's far side), a fin of another profile its prism
+// (fin_prism, prism_contact) in those directions. The shell as in
 // cylinder_inside_contact, for the balls that touch it too. In the order PotWalls adds a ball's
 // contacts (shell, plate -z, plate +z, fins), with its history slots.
 struct PlainContact {
@@ -142,6 +143,15 @@ std::vector<PlainContact> plain_contacts(const PotGeometry& pot, const Mat3& q, 
     const double a = pot.fin_angle(k);
     const Vec3 eu = q * Vec3(std::cos(a), std::sin(a), 0), es = q * Vec3(-std::sin(a), std::cos(a), 0);
     const double u = eu.dot(x), s = es.dot(x);
+    if (!pot.fins.is_box()) {
+      dem::SurfaceContact c;
+      const dem::RoundedPrism prism = fin_prism(pot.fins, R, hl);
+      if (!dem::prism_contact(Vec3(u, s, axis.dot(x)), r, prism, c)) continue;
+      const Vec3 n = c.normal.x() * eu + c.normal.y() * es + c.normal.z() * axis;
+      const Vec3 at = c.point.x() * eu + c.point.y() * es + c.point.z() * axis;
+      out.push_back({{n, c.overlap, at}, static_cast<std::size_t>(3 + k), dem::ContactKind::ball_fin});
+      continue;
+    }
     const double du = std::max(R - pot.fins.height - u, 0.0), ds = std::max(std::abs(s) - 0.5 * pot.fins.width, 0.0);
     const double dist = std::hypot(du, ds);
     if (dist >= r) continue;
@@ -192,12 +202,11 @@ std::vector<Vec3> centres_at_fins_and_plates(const PotGeometry& pot, double r, i
   return out;
 }
 
-TEST(PotWalls, FinAndEndPlateContactsAreThoseOfThePlainGeometry) {
-  // A resting pot tilted at the top of its swing (no wall moves, none of the balls moves): each
-  // contact's force is then the Hertz spring alone, K sqrt(r delta) delta along its normal, so the
-  // forces give the overlap and normal of every fin, end plate and shell contact, against the
-  // plain geometry. Five fins, so that no fin's frame lines up with the world axes.
-  const PotGeometry pot{0.30, 0.16, {5, 0.03, 0.02}, false};
+// A resting pot tilted at the top of its swing (no wall moves, none of the balls moves): each
+// contact's force is then the Hertz spring alone, K sqrt(r delta) delta along its normal, so the
+// forces give the overlap and normal of every fin, end plate and shell contact, against the
+// plain geometry; at least `fin_contacts` on the fins and `several` balls with more than one.
+void expect_resting_contacts_of_the_plain_geometry(const PotGeometry& pot, long fin_contacts, long several_least) {
   const double r = 0.01, f = 0.3, dt = 1e-5;
   const PotMotion motion(0.0, Rocking{0.5, f}, 0.0);
   const double t = 0.25 / f;  // theta = A, theta' = 0
@@ -229,10 +238,11 @@ TEST(PotWalls, FinAndEndPlateContactsAreThoseOfThePlainGeometry) {
     several += contacts.size() > 1;
     scale = std::max(scale, want[i].norm());
   }
-  ASSERT_GT(fin, 120);
+  ASSERT_GT(fin, fin_contacts) << fin_profile_name(pot.fins.profile) << " fins";
   ASSERT_GT(plate, 180);
   ASSERT_GT(shell, 30);
-  ASSERT_GT(several, 50) << "balls on a fin and an end plate, a fin and the shell, a plate and the shell";
+  ASSERT_GT(several, several_least) << "balls on a fin and an end plate, a fin and the shell, a plate and the shell; "
+                                    << fin_profile_name(pot.fins.profile) << " fins";
   for (std::size_t i = 0; i < n; ++i) {
     const Vec3 got(p.fx[i], p.fy[i], p.fz[i]), torque(p.tx[i], p.ty[i], p.tz[i]);
     EXPECT_LT((got - want[i]).norm(), 1e-12 * scale) << "ball " << i << " at " << (pose.orientation.transpose() * p.position(i)).transpose()
@@ -242,6 +252,34 @@ TEST(PotWalls, FinAndEndPlateContactsAreThoseOfThePlainGeometry) {
   const ImpactTotals got = ledger.take();
   EXPECT_EQ(got.collisions[1], shell + plate);
   EXPECT_EQ(got.collisions[2], fin);
+}
+
+TEST(PotWalls, FinAndEndPlateContactsAreThoseOfThePlainGeometry) {
+  // Five fins, so that no fin's frame lines up with the world axes.
+  expect_resting_contacts_of_the_plain_geometry(PotGeometry{0.30, 0.16, {5, 0.03, 0.02}, false}, 120, 50);
+}
+
+TEST(PotWalls, FinProfileContactsAreThoseOfTheirPrisms) {
+  // The same for the fins' other profiles, whose balls go through the prism code: every fin and
+  // plate contact, with its slot, against the prism in the fin's own frame.
+  Fins trapezoid{5, 0.03, 0.02, FinProfile::trapezoid, 0.012}, rounded{5, 0.03, 0.02, FinProfile::rounded, 0.0};
+  // Fewer contacts than the box's: the centres are placed around the box, which holds the profile.
+  expect_resting_contacts_of_the_plain_geometry(PotGeometry{0.30, 0.16, trapezoid, false}, 50, 25);
+  expect_resting_contacts_of_the_plain_geometry(PotGeometry{0.30, 0.16, rounded, false}, 80, 40);
+}
+
+// Balls of radius r at the fins and end plates (centres_at_fins_and_plates) in the pose, moving
+// and spinning at random.
+dem::Particles moving_balls_at_the_fins(const PotGeometry& pot, const PotPose& pose, double r) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  dem::Particles p;
+  for (const Vec3& x : centres_at_fins_and_plates(pot, r, 80, 300)) {
+    const std::size_t i = p.add_sphere(pose.orientation * x, r, 2500.0);
+    p.set_velocity(i, Vec3(2 * unit(rng), 2 * unit(rng), 2 * unit(rng)));
+    p.set_angular_velocity(i, Vec3(50 * unit(rng), 50 * unit(rng), 50 * unit(rng)));
+  }
+  return p;
 }
 
 TEST(PotWalls, FinAndEndPlateContactsOfMovingBallsInAnyPose) {
@@ -255,14 +293,7 @@ TEST(PotWalls, FinAndEndPlateContactsOfMovingBallsInAnyPose) {
   const double t = 0.77, dt = 1e-5, r = 0.01;
   const PotPose pose = motion.pose<true>(t);
   const dem::ContactParams c = soft_contact();
-  std::mt19937 rng(5);
-  std::uniform_real_distribution<double> unit(-1.0, 1.0);
-  dem::Particles p;
-  for (const Vec3& x : centres_at_fins_and_plates(pot, r, 80, 300)) {
-    const std::size_t i = p.add_sphere(pose.orientation * x, r, 2500.0);
-    p.set_velocity(i, Vec3(2 * unit(rng), 2 * unit(rng), 2 * unit(rng)));
-    p.set_angular_velocity(i, Vec3(50 * unit(rng), 50 * unit(rng), 50 * unit(rng)));
-  }
+  dem::Particles p = moving_balls_at_the_fins(pot, pose, r);
   const std::size_t n = p.size();
   using Walls = PotWalls<true, true>;
   Walls walls(pot, motion, c, n, 1, 0.1 * r);
@@ -303,6 +334,91 @@ TEST(PotWalls, FinAndEndPlateContactsOfMovingBallsInAnyPose) {
   const PowerTally power = walls.take_power();
   EXPECT_NEAR(power.tumbling, ref_tumbling, 1e-12 * std::abs(ref_tumbling) + 1e-15);
   EXPECT_NEAR(power.swing, ref_swing, 1e-12 * std::abs(ref_swing) + 1e-15);
+}
+
+// The forces of two evaluations (the second from the springs the first left) on moving balls at
+// the fins and end plates of a turning, swinging pot.
+dem::Particles forces_at_the_fins(const PotGeometry& pot) {
+  const PotMotion motion(5.0, Rocking{0.5, 0.3}, 0.0);
+  const double t = 0.77, dt = 1e-5, r = 0.01;
+  const PotPose pose = motion.pose<true>(t);
+  dem::Particles p = moving_balls_at_the_fins(pot, pose, r);
+  PotWalls<true, true> walls(pot, motion, soft_contact(), p.size(), 1, 0.1 * r);
+  ImpactLedger ledger(1, ImpactSpeed::full);
+  for (int round = 0; round < 2; ++round) add_wall_forces(walls, p, t, dt, ledger);
+  return p;
+}
+
+TEST(PotWalls, AFinPolygonEqualToTheBoxIsTheBox) {
+  // A trapezoid as wide at its tip as at the shell is the box, through the prism code: the same
+  // forces to rounding. A plate is the box, through the box code: the same forces bit for bit.
+  const PotGeometry box{0.30, 0.16, {5, 0.03, 0.02}, false};
+  PotGeometry trapezoid = box, plate = box;
+  trapezoid.fins.profile = FinProfile::trapezoid;
+  trapezoid.fins.top_width = box.fins.width;
+  plate.fins.profile = FinProfile::plate;
+  const dem::Particles want = forces_at_the_fins(box), prism = forces_at_the_fins(trapezoid), same = forces_at_the_fins(plate);
+  expect_same_forces(prism, want, want.size(), 0.01);
+  for (std::size_t i = 0; i < want.size(); ++i) {
+    ASSERT_EQ(same.fx[i], want.fx[i]) << i;
+    ASSERT_EQ(same.fy[i], want.fy[i]) << i;
+    ASSERT_EQ(same.fz[i], want.fz[i]) << i;
+    ASSERT_EQ(same.ty[i], want.ty[i]) << i;
+  }
+}
+
+TEST(PotWalls, FinVolumeIsTheProfileArea) {
+  // The volume the fill counts from (free_volume), against the profile's area worked out by hand
+  // and against a count of the prism's points on a fine grid inside the pot's flat-base
+  // approximation (u <= R). The box's as it always was, to the bit.
+  const double R = 0.15, L = 0.2, h = 0.012, w = 0.01, t = 0.004, a = 0.5 * w;
+  const auto pot_with = [&](FinProfile profile, double height, double top) {
+    return PotGeometry{2 * R, L, {3, height, w, profile, top}, false};
+  };
+  const double cylinder = std::numbers::pi * R * R * L;
+  const PotGeometry box = pot_with(FinProfile::box, h, 0);
+  EXPECT_EQ(box.free_volume(), cylinder - 3 * h * w * L);
+  const double low = 0.003;  // a rounded fin lower than its half-round: a circular segment
+  const std::vector<std::pair<PotGeometry, double>> cases = {
+      {box, h * w},
+      {pot_with(FinProfile::plate, h, 0), h * w},
+      {pot_with(FinProfile::trapezoid, h, t), 0.5 * (w + t) * h},
+      {pot_with(FinProfile::trapezoid, h, 0), 0.5 * w * h},
+      {pot_with(FinProfile::rounded, h, 0), (h - a) * w + 0.5 * std::numbers::pi * a * a},
+      {pot_with(FinProfile::rounded, low, 0), a * a * std::acos((a - low) / a) - (a - low) * std::sqrt(a * a - (a - low) * (a - low))},
+  };
+  for (const auto& [pot, area] : cases) {
+    const char* name = fin_profile_name(pot.fins.profile);
+    EXPECT_NEAR(pot.free_volume(), cylinder - 3 * area * L, 1e-12 * cylinder) << name << " " << pot.fins.height;
+    const dem::RoundedPrism prism = fin_prism(pot.fins, R, 0.5 * L);
+    const int n = 1000;
+    const double du = pot.fins.height / n, ds = w / n;
+    long in = 0;
+    dem::SurfaceContact c;
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < n; ++j) {
+        const Vec3 x(R - pot.fins.height + (i + 0.5) * du, -0.5 * w + (j + 0.5) * ds, 0.0);
+        in += dem::prism_contact(x, 1e-12, prism, c) && c.overlap > 1e-12;  // the centre inside
+      }
+    EXPECT_NEAR(static_cast<double>(in) * du * ds, area, 2e-3 * area) << name << " " << pot.fins.height;
+  }
+}
+
+TEST(PotWalls, ABallInARoundedFinHasLeftThePot) {
+  // A centre within the half-round but off its core segment is inside the fin: the step must
+  // stop, as for a centre inside a box.
+  const PotGeometry pot{0.30, 0.16, {3, 0.03, 0.02, FinProfile::rounded, 0.0}, true};
+  const double r = 0.005, R = pot.radius();
+  dem::Particles p;
+  p.add_sphere(Vec3(R - 0.03 + 0.004, 0.0, 0.0), r, 2500.0);          // in the half-round
+  p.add_sphere(Vec3(R - 0.03 - 0.5 * r, 0.0, 0.0), r, 2500.0);        // touching its tip
+  PotWalls<true, false> walls(pot, PotMotion(0.0, {}, 0.0), soft_contact(), p.size(), 1, 0.1 * r);
+  ImpactLedger ledger(1, ImpactSpeed::full);
+  std::size_t escaped = dem::no_particle;
+  walls.begin_force_evaluation(0.0, dem::BallTravel{true, 0.0});
+  walls.add_forces<dem::HertzMindlin>(0, p.size(), p, 1e-5, 0, ledger, escaped);
+  EXPECT_EQ(escaped, 0u);
+  EXPECT_LT(p.fx[1], 0.0) << "the tip pushes the other ball towards the axis";
 }
 
 // A small fin pot rocking and turning at `spin` x Nc, from the placement on: the charge falls,
