@@ -189,16 +189,32 @@ json rocking_has_no_slice(bool with_fidelity) {
   return when({{"required", {"mill"}}, {"properties", {{"mill", requires_keys({"rocking"})}}}}, then);
 }
 
+// The fins' cross-section: its profile, and a trapezoid's top width (only there).
+void add_fin_profile(json& fins) {
+  fins["properties"]["profile"] =
+      choice("Cross-section of the fins: \"box\" (a rectangle, sharp edges), \"plate\" (the same, for a thin plate), "
+             "\"trapezoid\" (width at the shell, top_width at the tip) or \"rounded\" (a rectangle whose tip is a "
+             "half-round of radius width / 2).",
+             {"box", "plate", "trapezoid", "rounded"}, "box");
+  fins["properties"]["top_width"] =
+      number("Width of a trapezoid fin at its tip [m], from 0 to the width; required with that profile, refused with the "
+             "others.").min(0);
+  json profile_rule = when(has_value("profile", "trapezoid"), requires_keys({"top_width"}));
+  profile_rule["else"] = {{"not", requires_keys({"top_width"})}};
+  fins["allOf"].push_back(profile_rule);
+}
+
 json scene_mill() {
   json fins = object(
       "Lifter fins (bars along the pot wall). Absent: a smooth pot.",
       {{"count", integer("Number of fins, evenly spaced.").min(0).max(64)},
        {"height", number("Radial height of the fins [m], below the pot radius.").min(0)},
-       {"width", number("Width of the fins [m], narrower than the spacing between fins; required when count and height are "
-                        "above 0.").min(0)}},
+       {"width", number("Width of the fins [m] (at the shell), narrower than the spacing between fins; required when count "
+                        "and height are above 0.").min(0)}},
       {"count", "height"});
   fins["allOf"] = all_of({when({{"properties", {{"count", {{"minimum", 1}}}, {"height", {{"exclusiveMinimum", 0}}}}}},
                         {{"required", {"width"}}, {"properties", {{"width", {{"exclusiveMinimum", 0}}}}}})});
+  add_fin_profile(fins);
   json speed = object("Tumbling speed: a fraction of the critical speed, or rpm.",
                       {{"fraction_of_critical", number("N/Nc [-], the fraction of the critical speed Nc = 42.3 / sqrt(D) rpm.")
                                                     .above(0).max(10)},
@@ -285,12 +301,13 @@ json study() {
        {"length", number("Inner length L [m], with diameter.").above(0).max(50)},
        {"fins", object("Lifter fins; their height is a design variable (variables.fin_height).",
                        {{"count", integer("Number of fins, evenly spaced.").min(0).max(64)},
-                        {"width", number("Width of the fins [m], narrower than the spacing between fins; required when count is "
-                                         "above 0.").min(0)}},
+                        {"width", number("Width of the fins [m] (at the shell), narrower than the spacing between fins; "
+                                         "required when count is above 0.").min(0)}},
                        {"count"})},
        {"rocking", ref("rocking")}});
   mill["properties"]["fins"]["allOf"] = all_of({
       when({{"properties", {{"count", {{"minimum", 1}}}}}}, {{"required", {"width"}}, {"properties", {{"width", {{"exclusiveMinimum", 0}}}}}})});
+  add_fin_profile(mill["properties"]["fins"]);
   json by_volume = none_of({"diameter", "length"}), by_size = none_of({"volume", "length_to_diameter"});
   by_volume["required"] = {"volume"};
   by_size["required"] = {"diameter", "length"};

@@ -47,6 +47,24 @@ double read_friction(const JsonNode& n, double fallback) {
                    [](double v) { return v >= 0.0 && v <= 10.0; });
 }
 
+void read_fin_profile(const JsonNode& f, mill::Fins& fins) {
+  fins.profile = mill::FinProfile::box;
+  if (const auto p = f.find("profile")) {
+    const std::string name = p->string({"box", "plate", "trapezoid", "rounded"});
+    for (const auto k : {mill::FinProfile::plate, mill::FinProfile::trapezoid, mill::FinProfile::rounded})
+      if (name == mill::fin_profile_name(k)) fins.profile = k;
+  }
+  fins.top_width = 0.0;
+  if (fins.profile == mill::FinProfile::trapezoid) {
+    const double w = fins.width;
+    fins.top_width = f.at("top_width").number("a fin top width in m, >= 0 and at most the width (" + std::to_string(w) + " m)",
+                                              [w](double v) { return v >= 0 && v <= w; });
+  } else if (const auto t = f.find("top_width")) {
+    t->fail(std::string("no \"top_width\" with the \"") + mill::fin_profile_name(fins.profile) +
+            "\" profile (only a \"trapezoid\" has one)");
+  }
+}
+
 namespace {
 
 void read_mill(const JsonNode& m, MillScene& s) {
@@ -57,7 +75,7 @@ void read_mill(const JsonNode& m, MillScene& s) {
                                        pot_length_slip);
   check_pot_size(m, s.pot.diameter, s.pot.length);
   if (const auto f = m.find("fins")) {
-    f->expect_object({"count", "height", "width"});
+    f->expect_object({"count", "height", "width", "profile", "top_width"});
     s.pot.fins.count = static_cast<int>(f->at("count").integer("a fin count from 0 to 64", [](long v) { return v >= 0 && v <= 64; }));
     const double R = s.pot.radius();
     s.pot.fins.height = f->at("height").number("a fin height in m, >= 0 and below the pot radius",
@@ -69,6 +87,7 @@ void read_mill(const JsonNode& m, MillScene& s) {
     } else {
       s.pot.fins.width = number_or(*f, "width", 0.0, "a fin width in m, >= 0", [](double v) { return v >= 0; });
     }
+    read_fin_profile(*f, s.pot.fins);
   }
   const JsonNode speed = m.at("speed");
   speed.expect_object({"fraction_of_critical", "rpm"});
@@ -313,8 +332,12 @@ MillScene load_scene_file(const std::string& file, const SceneOptions& options) 
 nlohmann::json scene_to_json(const MillScene& s) {
   using nlohmann::json;
   json mill = {{"diameter", s.pot.diameter}, {"length", s.pot.length}, {"speed", {{"rpm", s.speed_rpm}}}};
-  if (s.pot.fins.count > 0)
+  if (s.pot.fins.count > 0) {
     mill["fins"] = {{"count", s.pot.fins.count}, {"height", s.pot.fins.height}, {"width", s.pot.fins.width}};
+    // Only for the other profiles: a box scene keeps its text, and its hash.
+    if (s.pot.fins.profile != mill::FinProfile::box) mill["fins"]["profile"] = mill::fin_profile_name(s.pot.fins.profile);
+    if (s.pot.fins.profile == mill::FinProfile::trapezoid) mill["fins"]["top_width"] = s.pot.fins.top_width;
+  }
   if (s.rocking)
     mill["rocking"] = {{"swings_per_minute", s.rocking->frequency * 60.0},
                        {"amplitude_deg", s.rocking->amplitude * 180.0 / std::numbers::pi}};

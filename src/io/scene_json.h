@@ -24,6 +24,8 @@ mill::MillScene load_scene_file(const std::string& file, const SceneOptions& opt
 dem::ElasticMaterial read_material(const JsonNode& n, const dem::ElasticMaterial& fallback);
 double read_friction(const JsonNode& n, double fallback);
 mill::Rocking read_rocking(const JsonNode& n);
+// fins.profile and fins.top_width from a fins object, once fins.width is read.
+void read_fin_profile(const JsonNode& fins_node, mill::Fins& fins);
 void read_contact(const JsonNode& c, mill::MillScene& s);
 void read_run(const JsonNode& r, mill::MillScene& s);  // needs s.balls.diameter for the skin bound
 dem::LawPrecision read_law_precision(const JsonNode& n);  // "double" or "single"

@@ -11,7 +11,8 @@ dem::ElasticMaterial material_of(const json& j) { return {j.at(0).get<double>(),
 
 json scene_wire_json(const mill::MillScene& s) {
   const auto& r = s.run;
-  json j = {{"pot", {s.pot.diameter, s.pot.length, s.pot.fins.count, s.pot.fins.height, s.pot.fins.width, s.pot.periodic}},
+  json j = {{"pot", {s.pot.diameter, s.pot.length, s.pot.fins.count, s.pot.fins.height, s.pot.fins.width, s.pot.periodic,
+                     static_cast<int>(s.pot.fins.profile), s.pot.fins.top_width}},
             {"speed_rpm", s.speed_rpm},
             {"balls", {s.balls.diameter, s.balls.count, s.balls.density, material(s.balls.material), s.balls.friction,
                        s.balls.bed_porosity}},
@@ -35,6 +36,8 @@ mill::MillScene scene_from_wire(const json& j) {
   s.pot.fins.height = p.at(3);
   s.pot.fins.width = p.at(4);
   s.pot.periodic = p.at(5);
+  s.pot.fins.profile = static_cast<mill::FinProfile>(p.at(6).get<int>());
+  s.pot.fins.top_width = p.at(7);
   s.speed_rpm = j.at("speed_rpm");
   const json& b = j.at("balls");
   s.balls.diameter = b.at(0);

@@ -205,13 +205,14 @@ study::Study read_study(const JsonNode& n) {
   }
   const double D = st.space.pot_diameter();
   if (const auto f = m.find("fins")) {
-    f->expect_object({"count", "width"});
+    f->expect_object({"count", "width", "profile", "top_width"});
     base.pot.fins.count = static_cast<int>(f->at("count").integer("a fin count from 0 to 64", [](long v) { return v >= 0 && v <= 64; }));
     const double slot = base.pot.fins.count > 0 ? std::numbers::pi * D / base.pot.fins.count : 0;
     base.pot.fins.width = base.pot.fins.count > 0
                               ? f->at("width").number("a fin width in m, > 0 and narrower than the spacing between fins",
                                                       [slot](double v) { return v > 0 && v < slot; })
                               : number_or(*f, "width", 0.0, "a fin width in m, >= 0", [](double v) { return v >= 0; });
+    read_fin_profile(*f, base.pot.fins);
   }
   if (const auto r = m.find("rocking")) base.rocking = read_rocking(*r);
 

@@ -112,6 +112,7 @@ std::vector<Sample> inline_samples() {
   sliced["contact"] = {{"model", "hertz-mindlin"}, {"damping", {{"damping_ratio", 0.5}}}};
   sliced["run"]["periodic_slice"] = 0.06;
   sliced["run"]["end_correction"] = true;
+  sliced["mill"]["fins"] = {{"count", 3}, {"height", 0.006}, {"width", 0.006}, {"profile", "trapezoid"}, {"top_width", 0.003}};
   json targeted = sliced;  // the run's fidelity from a convergence table
   targeted["run"] = {{"target_relative_error", 0.05},
                      {"convergence", "../../results/paper-60L-tumbling/convergence-0.8Nc/convergence.json"}};
@@ -125,7 +126,7 @@ std::vector<Sample> inline_samples() {
         {{"name", "third"}, {"scene", targeted}, {"kp", {{"value", 0.02}, {"unit", "s^-0.5"}}}}}}};
   const json study = json::parse(R"({
     "$schema": "study.schema.json",
-    "name": "inline", "mill": {"volume": 0.0002, "length_to_diameter": 0.8, "fins": {"count": 2, "width": 0.004}},
+    "name": "inline", "mill": {"volume": 0.0002, "length_to_diameter": 0.8, "fins": {"count": 2, "width": 0.004, "profile": "trapezoid", "top_width": 0.002}},
     "balls": {"density": 3000, "youngs_modulus": 5e7, "poisson_ratio": 0.25, "friction": 0.5, "bed_porosity": 0.4},
     "wall": {"youngs_modulus": 5e7, "poisson_ratio": 0.25, "friction": 0.5},
     "contact": {"model": "voigt", "damping": {"restitution": 0.5}},

@@ -40,6 +40,8 @@ inline std::string scene_differences(const mill::MillScene& a, const mill::MillS
   same("mill.fins.count", a.pot.fins.count, b.pot.fins.count);
   same("mill.fins.height", a.pot.fins.height, b.pot.fins.height);
   same("mill.fins.width", a.pot.fins.width, b.pot.fins.width);
+  same("mill.fins.profile", static_cast<int>(a.pot.fins.profile), static_cast<int>(b.pot.fins.profile));
+  same("mill.fins.top_width", a.pot.fins.top_width, b.pot.fins.top_width);
   if (exact) same("pot.periodic", a.pot.periodic, b.pot.periodic);
   same("mill.speed.rpm", a.speed_rpm, b.speed_rpm);
   same("mill.rocking (present)", a.rocking.has_value(), b.rocking.has_value());

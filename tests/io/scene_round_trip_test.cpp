@@ -86,6 +86,8 @@ TEST(SceneRoundTrip, FieldsAwayFromTheirDefaultsReadBack) {
   ASSERT_TRUE(s.rocking && s.pot.fins.present());
   s.pot.fins.height *= 1.3;
   s.pot.fins.width = 0.007;
+  s.pot.fins.profile = mill::FinProfile::trapezoid;
+  s.pot.fins.top_width = 0.003;
   s.rocking->frequency = 0.25;
   s.rocking->amplitude = 0.4;
   s.balls.density = 7800;
@@ -114,6 +116,8 @@ TEST(SceneRoundTrip, FieldsAwayFromTheirDefaultsReadBack) {
   slice.rocking.reset();
   slice.run.periodic_slice = 10 * s.balls.diameter;
   slice.run.end_correction = true;
+  slice.pot.fins.profile = mill::FinProfile::rounded;
+  slice.pot.fins.top_width = 0.0;
   for (const auto& [name, x] : {std::pair{"rocking fin pot", s}, std::pair{"periodic slice", slice}}) {
     const std::string text = io::scene_to_json(x).dump(2);
     mill::MillScene back;
@@ -139,6 +143,8 @@ TEST(SceneRoundTrip, TheComparisonSeesEveryFieldItNames) {
   const std::vector<std::pair<const char*, void (*)(mill::MillScene&)>> changes = {
       {"mill.diameter", [](mill::MillScene& s) { s.pot.diameter *= 1.01; }},
       {"mill.fins.height", [](mill::MillScene& s) { s.pot.fins.height += 1e-3; }},
+      {"mill.fins.profile", [](mill::MillScene& s) { s.pot.fins.profile = mill::FinProfile::plate; }},
+      {"mill.fins.top_width", [](mill::MillScene& s) { s.pot.fins.top_width += 1e-3; }},
       {"mill.speed.rpm", [](mill::MillScene& s) { s.speed_rpm += 1e-9; }},
       {"mill.rocking.amplitude", [](mill::MillScene& s) { s.rocking->amplitude *= 1 + 1e-14; }},
       {"balls.count", [](mill::MillScene& s) { ++s.balls.count; }},

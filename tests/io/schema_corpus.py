@@ -29,6 +29,7 @@ BEYOND = {
     "calibration-mixed-definitions": "the experiments' scenes must measure E_W with the same settings",
     "calibration-size-above-d0": "sizes at most the curve's first",
     "scene-ball-larger-than-fin-gap": "the gap depends on the pot, the fins and their count",
+    "scene-fin-top-wider-than-base": "a trapezoid's top at most its width",
     "scene-ball-larger-than-pot": "the ball against the pot's diameter and length",
     "scene-infinite-mass": "1e999 is JSON syntax; Python reads it as infinity, the loader refuses the overflow",
     "scene-pot-volume": "the volume is the product of diameter and length",
