@@ -24,7 +24,7 @@ millopt_add_test(mill_test LABELS mill
   SOURCES mill/mill_kinematics_test.cpp mill/impact_ledger_test.cpp mill/mill_run_test.cpp mill/convergence_test.cpp
           mill/periodic_slice_test.cpp
           mill/end_correction_test.cpp mill/pot_walls_test.cpp mill/checkpoint_test.cpp mill/impact_energy_test.cpp
-          mill/rocking_test.cpp
+          mill/rocking_test.cpp mill/split_run_test.cpp
   LIBS millopt_mill)
 # The OpenMP code at 3 threads on short runs; CI also builds it alone with ThreadSanitizer.
 millopt_add_test(race_test LABELS mill SOURCES mill/race_test.cpp LIBS millopt_mill)

@@ -36,6 +36,13 @@
 // fraction of the range, not an accumulator over all the balls.
 // The same input and logical thread count therefore give bit-identical results, however OpenMP
 // schedules the work.
+//
+// Nor do the ends of run() calls change a result: run(a); run(b) is run(a + b) bit for bit
+// (tests/dem/determinism_test.cpp, SplitRuns). A fused kick v += dt a rounds otherwise than two
+// half kicks, so a call's last step, which kicks its second half alone (the callers read
+// whole-step velocities), keeps the half-step velocities, and the next call kicks those by
+// dt a as a step within a call would. The candidate pairs and the boundary's screen are made
+// afresh at each call, which changes no result either (candidate_pairs_test, pot_walls_test).
 #include <omp.h>
 
 #include <algorithm>
@@ -94,7 +101,9 @@ class Engine {
   // Advances `steps` steps. Throws NumericalFailure on a non-finite state or a ball that left
   // the boundary; the state is then the one of the failing step. Between calls the velocities
   // are those of a whole step; within a call each ball's second half kick is followed at once
-  // by the next step's first half kick and drift (stage 4 then 1, one pass over the balls).
+  // by the next step's first half kick and drift (stage 4 then 1, one pass over the balls), and
+  // across calls as well unless the caller has set velocities, forces or masses in between
+  // (kick_drift).
   void run(long steps) {
     uniform_ = UniformBalls::of(p_);  // the radii and masses may have been set between calls
     if (!initialised_) {
@@ -121,13 +130,16 @@ class Engine {
         track_travel();
       }
     }
+    holding_ = true;  // the last step's finish kept its half-step velocities
   }
 
   // The state a continuation needs, for a checkpoint between two run() calls: the particles (the
   // caller's, which this engine steps), the neighbour list with its springs, the clock, the step
   // count and the tallies (clamps, largest overlap, dissipation, speeds, stage times). What a
   // run() call makes afresh at its start (the candidate pairs, the halos' contents) is left out;
-  // the boundary and the sink save their own beside it. An engine of the same settings that
+  // the boundary and the sink save their own beside it. With them go the half-step velocities
+  // the last step kept (kick_drift), so that a loaded engine's next step is the one an
+  // uninterrupted run takes. An engine of the same settings that
   // loads it goes on bit for bit as this one would; other settings are refused (StateMismatch).
   void save(StateWriter& w) const {
     each_setting([&w](const auto& v, const char*) { w.value(v); });
@@ -149,6 +161,8 @@ class Engine {
     w.value(times_);
     w.value(time_);
     w.value(step_);
+    w.value(holding_);
+    for (const auto& v : held_) w.array(v);
   }
   void load(StateReader& r) {
     each_setting([&r](const auto& v, const char* what) { r.expect(v, what); });
@@ -172,6 +186,11 @@ class Engine {
     times_ = r.value<StageTimes>();
     time_ = r.value<double>();
     step_ = r.value<long>();
+    holding_ = r.value<bool>();
+    for (auto& v : held_) {
+      r.array(v);
+      if (holding_ && v.size() != p_.size()) throw StateMismatch("saved half-step velocities of another ball count");
+    }
     size_halos();
     refresh_candidates_ = true;
   }
@@ -307,11 +326,49 @@ class Engine {
     ++step_;
   }
 
-  // Stage 1 on its own, at the start of a run() call.
+  // Stage 1 on its own, at the start of a run() call. When the velocities are those the last
+  // call ended with (its held half-step velocities kicked by dt/2 a give them, bit for bit), the
+  // held ones get the whole kick dt a that a step within a call gives them; else the half kick.
   void kick_drift() {
     const int T = settings_.threads;
+    bool resume = holding_ && held_[0].size() == p_.size();
+    holding_ = false;
+    if (resume) {
+#pragma omp parallel for num_threads(T) schedule(static, 1) reduction(&& : resume)
+      for (int t = 0; t < T; ++t) resume = as_held(t) && resume;
+    }
 #pragma omp parallel num_threads(T)
-    for (int t = omp_get_thread_num(); t < T; t += omp_get_num_threads()) integrate(t, 1, true);
+    for (int t = omp_get_thread_num(); t < T; t += omp_get_num_threads()) {
+      if (resume) exchange_held(t, true);
+      integrate(t, resume ? 2 : 1, true);
+    }
+    for (auto& v : held_) v.resize(p_.size());
+  }
+
+  // Whether thread t's balls have the velocities their held ones kicked as the last call's last
+  // step did (integrate's half kick, spelled alike).
+  bool as_held(int t) const {
+    const std::size_t lo = list_.range_begin(t), hi = list_.range_end(t);
+    const double kick = 0.5 * settings_.time_step;
+    const auto& [hx, hy, hz, gx, gy, gz] = held_;
+    bool same = true;
+    for (std::size_t i = lo; i < hi; ++i) {
+      const double km = kick * p_.inv_mass[i], ki = kick * p_.inv_inertia[i];
+      same &= (hx[i] + km * p_.fx[i] == p_.vx[i]) & (hy[i] + km * p_.fy[i] == p_.vy[i]) &
+              (hz[i] + km * p_.fz[i] == p_.vz[i]) & (gx[i] + ki * p_.tx[i] == p_.wx[i]) &
+              (gy[i] + ki * p_.ty[i] == p_.wy[i]) & (gz[i] + ki * p_.tz[i] == p_.wz[i]);
+    }
+    return same;
+  }
+  // Thread t's velocities from the held ones (`back`), or into them.
+  void exchange_held(int t, bool back) {
+    const std::size_t lo = list_.range_begin(t), hi = list_.range_end(t);
+    std::vector<double>* v[] = {&p_.vx, &p_.vy, &p_.vz, &p_.wx, &p_.wy, &p_.wz};
+    for (int k = 0; k < 6; ++k) {
+      const std::vector<double>* from = back ? &held_[k] : v[k];
+      std::vector<double>* to = back ? v[k] : &held_[k];
+      std::copy(from->begin() + lo, from->begin() + hi, to->begin() + lo);
+    }
   }
 
   // Over thread t's balls: `half_kicks` (0, 1 or 2) times v += dt/2 F/m and omega += dt/2 T/I,
@@ -546,6 +603,7 @@ class Engine {
       }
     }
     boundary_.template add_forces<Law>(lo, hi, p_, settings_.time_step, t, sink_, escaped_[t]);
+    if (kick && !drift) exchange_held(t, false);  // a call's last step: hold its half-step velocities
     integrate(t, (kick ? 1 : 0) + (drift ? 1 : 0), drift);
   }
 
@@ -575,6 +633,10 @@ class Engine {
   std::vector<std::vector<std::uint32_t>> candidates_;  // per thread: its candidates' list indices, in list order
   UniformBalls uniform_;
   bool refresh_candidates_ = true;
+  // A call's last half-step velocities vx, vy, vz, wx, wy, wz, before its last half kick
+  // (kick_drift); holding_ while they are the last step's.
+  std::array<std::vector<double>, 6> held_;
+  bool holding_ = false;
   double travel_ = 0.0;  // the fastest ball's drift summed since the candidates' refresh [m]
   long refreshes_ = 0;
   std::vector<ContactBatch> batches_;

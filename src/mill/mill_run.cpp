@@ -178,8 +178,9 @@ struct Progress {
 };
 
 // What a run's saved state starts with: the kind of step it was made by. "mill run 2": the
-// contact histories hold the partings (impact_sink.h); a state without them is refused.
-constexpr const char* saved_run_kind = "mill run 2";
+// contact histories hold the partings (impact_sink.h); "mill run 3": the engine holds its last
+// half-step velocities (engine.h). An older state is refused.
+constexpr const char* saved_run_kind = "mill run 3";
 template <class Law, bool HasFins, bool HasRocking>
 void save_kind(dem::StateWriter& w) {
   w.text(saved_run_kind);
@@ -193,6 +194,8 @@ void expect_kind(dem::StateReader& r) {
   const std::string kind = r.text();
   if (kind == "mill run")
     throw dem::StateMismatch("saved state of an older millopt (its contact histories lack the partings that E_W \"full_once\" needs)");
+  if (kind == "mill run 2")
+    throw dem::StateMismatch("saved state of an older millopt (it lacks the half-step velocities that continue a run bit for bit)");
   if (kind != saved_run_kind) throw dem::StateMismatch("saved state of something other than a mill run");
   r.expect(std::is_base_of_v<dem::HertzMindlin, Law>, "contact law");
   r.expect(sizeof(typename Law::real), "contact law precision");

@@ -113,11 +113,12 @@ struct MillResult {
 };
 
 // Every run steps each stretch (settling and its extensions, the warm-up, each batch) in engine
-// calls that end at the multiples of this step count and at the stretch's end, whether it writes
-// checkpoints or not: run(a) + run(b) differs from run(a + b) in the last bits (engine.h fuses the
-// half kicks within a call), so a checkpoint is taken only where every run has a boundary. A
-// boundary (the kick and drift on their own, the candidate pairs and the pot's screen made
-// afresh) costs 0.2 of a step on the 60 L pot: 1e-4 of a chunk (bench/README.md, "Checkpoints").
+// calls that end at the multiples of this step count and at the stretch's end (and at a
+// snapshot), and asks after each whether a checkpoint is due. Where a call ends changes no
+// result (run(a); run(b) is run(a + b) bit for bit, engine.h), so the chunk only sets how often
+// a checkpoint may be taken. A boundary (the kick and drift on their own, the candidate pairs
+// and the pot's screen made afresh) costs 0.2 of a step on the 60 L pot: 1e-4 of a chunk
+// (bench/README.md, "Checkpoints").
 inline constexpr long chunk_steps = 2000;
 
 // Checkpoints of a run in progress (runner/checkpoint.h puts them in files). After each chunk

@@ -6,6 +6,10 @@
 #include <array>
 #include <cmath>
 #include <cstring>
+#include <numeric>
+#include <random>
+#include <string>
+#include <vector>
 
 #include "scenes.h"
 
@@ -86,6 +90,79 @@ TEST(ThreadRanges, AnyThreadCountGivesTheSameForces) {
       for (int k = 0; k < 6; ++k)
         ASSERT_NEAR(f[b][k], reference[b][k], 1e-11 * scale * (k < 3 ? 1.0 : testing::ball_radius))
             << "ball " << b << " component " << k << " at " << threads << " threads";
+  }
+}
+
+// A run cut into several run() calls must be the run in one call, bit for bit: callers cut
+// at chunks, batches and snapshots, and none of these may change a trajectory. A bed of 300
+// balls flung at random in the box (contacts with each other and the walls start and end every
+// step), on two threads, cut at a few places and at every step for a stretch.
+struct SplitRun {
+  Particles p;
+  double dissipated = 0, dissipated_normal = 0, wall_dissipated = 0;
+  long clamps = 0, onsets = 0;
+  double onset_speed = 0;  // summed over the onsets [m/s]
+};
+
+// Onsets counted per thread, summed in thread order.
+struct OnsetSink {
+  struct alignas(64) Tally { long count = 0; double speed = 0; };
+  std::vector<Tally> t = std::vector<Tally>(2);
+  void on_impact(int thread, ContactKind, double, double, double v, std::uint32_t) {
+    ++t[thread].count;
+    t[thread].speed += v;
+  }
+};
+
+SplitRun run_split(const std::vector<long>& calls) {
+  SplitRun r{testing::random_bed(300, bed_box, 5)};
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> speed(-0.5, 0.5);  // [m/s]
+  for (std::size_t i = 0; i < r.p.size(); ++i) {
+    r.p.set_velocity(i, Vec3(speed(rng), speed(rng), speed(rng)));
+    r.p.set_angular_velocity(i, Vec3(speed(rng), speed(rng), speed(rng)) / testing::ball_radius);
+  }
+  const ContactParams c = make_contact_params(testing::table1_material(), testing::table1_material(), 0.8, 0.3);
+  PlaneWalls walls(testing::box_walls(bed_box), c, r.p.size());
+  OnsetSink sink;
+  EngineSettings s;
+  s.time_step = 4e-6;
+  s.threads = 2;
+  Engine<HertzMindlin, PlaneWalls, OnsetSink> engine(s, c, r.p, walls, sink);
+  for (long n : calls) engine.run(n);
+  r.dissipated = engine.take_dissipation();
+  r.dissipated_normal = engine.take_normal_dissipation();
+  r.wall_dissipated = walls.take_dissipation();
+  r.clamps = engine.tensile_clamps();
+  for (const auto& t : sink.t) {
+    r.onsets += t.count;
+    r.onset_speed += t.speed;
+  }
+  return r;
+}
+
+TEST(SplitRuns, RunInPiecesIsTheRunInOneCall) {
+  constexpr long steps = 3000;  // 12 ms: most balls have hit another or a wall
+  const SplitRun whole = run_split({steps});
+  ASSERT_GT(whole.onsets, 300) << "the balls must collide";
+  std::vector<long> every_step(steps - 2000, 1);  // 1000 calls of one step, then the rest
+  every_step.push_back(2000);
+  for (const auto& calls : {std::vector<long>{1, 1499, 1, 1499}, std::vector<long>{700, 0, 1300, 999, 1}, every_step}) {
+    ASSERT_EQ(std::accumulate(calls.begin(), calls.end(), 0L), steps);
+    const SplitRun cut = run_split(calls);
+    const std::string where = "cut into " + std::to_string(calls.size()) + " calls";
+    for (std::size_t i = 0; i < whole.p.size(); ++i) {
+      ASSERT_EQ(cut.p.id[i], whole.p.id[i]) << where << ", ball " << i;
+      for (auto a : {&Particles::x, &Particles::y, &Particles::z, &Particles::vx, &Particles::vy, &Particles::vz,
+                     &Particles::wx, &Particles::wy, &Particles::wz, &Particles::fx, &Particles::fy, &Particles::fz})
+        ASSERT_EQ((cut.p.*a)[i], (whole.p.*a)[i]) << where << ", ball " << i;
+    }
+    EXPECT_EQ(cut.dissipated, whole.dissipated) << where;
+    EXPECT_EQ(cut.dissipated_normal, whole.dissipated_normal) << where;
+    EXPECT_EQ(cut.wall_dissipated, whole.wall_dissipated) << where;
+    EXPECT_EQ(cut.clamps, whole.clamps) << where;
+    EXPECT_EQ(cut.onsets, whole.onsets) << where;
+    EXPECT_EQ(cut.onset_speed, whole.onset_speed) << where;
   }
 }
 

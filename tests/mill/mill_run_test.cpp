@@ -128,10 +128,52 @@ TEST(MillRun, SameSeedAndThreadsGiveIdenticalResults) {
   EXPECT_NE(run_mill(s).totals.total_collisions(), a.totals.total_collisions()) << "the seed changes the packing";
 }
 
+// Snapshots end engine calls where a run without them would not: they must change no number.
+// The same scene with and without snapshots (in the warm-up and the sampled window, off the
+// chunk boundaries), tumbling and rocking: E_W, power and every batch's figures bit for bit.
+void expect_same_batches(const MillResult& a, const MillResult& b) {
+  EXPECT_EQ(a.specific_impact_energy.mean, b.specific_impact_energy.mean);
+  EXPECT_EQ(a.specific_impact_energy.stderr_, b.specific_impact_energy.stderr_);
+  EXPECT_EQ(a.power.mean, b.power.mean);
+  EXPECT_EQ(a.swing_power.mean, b.swing_power.mean);
+  EXPECT_EQ(a.steps, b.steps);
+  ASSERT_EQ(a.batches.size(), b.batches.size());
+  for (std::size_t k = 0; k < a.batches.size(); ++k) {
+    const BatchRecord &x = a.batches[k], &y = b.batches[k];
+    EXPECT_EQ(x.specific_impact_energy, y.specific_impact_energy) << "batch " << k;
+    EXPECT_EQ(x.specific_impact_energy_normal, y.specific_impact_energy_normal) << "batch " << k;
+    EXPECT_EQ(x.specific_impact_energy_full_once, y.specific_impact_energy_full_once) << "batch " << k;
+    EXPECT_EQ(x.specific_dissipation_normal, y.specific_dissipation_normal) << "batch " << k;
+    EXPECT_EQ(x.power, y.power) << "batch " << k;
+    EXPECT_EQ(x.swing_power, y.swing_power) << "batch " << k;
+    EXPECT_EQ(x.collisions, y.collisions) << "batch " << k;
+    EXPECT_EQ(x.energy.energy_change, y.energy.energy_change) << "batch " << k;
+  }
+}
+
+TEST(MillRun, SnapshotsChangeNoResult) {
+  MillScene s = testing::lab_scene(40, 0.8, true);
+  s.run.settle_time = 0.1;
+  s.run.warmup_revolutions = 0.1;
+  MillScene rocking = testing::lab_scene(20, 0.8, true);
+  rocking.rocking = Rocking{30.0 * std::numbers::pi / 180, 2.0};  // 3 swings of 0.5 s
+  rocking.run.settle_time = 0.05;
+  rocking.run.warmup_revolutions = 0.05;
+  for (MillScene scene : {s, rocking}) {
+    const MillResult plain = run_mill(scene);
+    const double warmup = scene.run.warmup_revolutions * scene.revolution_period();
+    scene.snapshot_times = {0.37 * warmup, warmup + 0.0123, warmup + 0.4567};
+    int taken = 0;
+    const MillResult snapped = run_mill(scene, [&](const Snapshot&) { ++taken; });
+    ASSERT_EQ(taken, 3);
+    expect_same_batches(plain, snapped);
+  }
+}
+
 // run.batches_per_revolution cuts the same sampled window into k times as many batches of 1/k
-// the length (to one step). Each batch end starts a new engine call, which refreshes the
-// candidate pairs, so the trajectory is not the whole-batch run's bit for bit (the chaos of the
-// charge does the rest): E_W and the normal dissipation agree within 3 combined standard errors.
+// the length (to one step). The trajectory is the whole-batch run's, but the batches' rounding
+// to whole steps moves the window's ends by a few steps, and the batch means differ from those
+// of whole batches: E_W and the normal dissipation agree within 3 combined standard errors.
 TEST(MillRun, BatchesPerRevolutionCutTheSameSampledWindow) {
   MillScene s = testing::lab_scene(60, 0.8, true);
   s.run.settle_time = 0.1;
