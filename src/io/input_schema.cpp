@@ -146,9 +146,10 @@ json run() {
                                       .min(1).max(64).byDefault(r.batches_per_revolution)},
        {"seed", integer("Seed of the initial placement.").min(0).max(4294967295.0).byDefault(r.seed)},
        {"threads", integer("OpenMP threads of the step.").min(1).max(256).byDefault(r.threads)},
-       {"impact_speed", choice("The speed E_W counts: \"normal\" (the default: the normal relative speed at impact), \"full\" "
-                               "(the full relative speed at every onset) or \"full_once\" (the full speed, once per collision).",
-                               {"normal", "full", "full_once"}, "normal")},
+       {"impact_speed", choice("The speed E_W counts: \"full_once\" (the default: the full relative speed at the onset of a "
+                               "collision, once per collision), \"normal\" (the normal relative speed at impact) or \"full\" "
+                               "(the full relative speed at every onset).",
+                               {"normal", "full", "full_once"}, "full_once")},
        {"collision_hold_time", {{"description", "\"full_once\": a re-contact of the same pair, or ball and surface, within this time "
                                                "of their parting continues the collision [s]; \"auto\": the contact duration."},
                                 {"default", "auto"},

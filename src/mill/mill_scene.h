@@ -35,10 +35,11 @@ struct RunSettings {
   int sample_revolutions = 3;       // sampled window (>= 2: the batches give the standard error)
   std::uint32_t seed = 1;           // initial placement
   int threads = 1;
-  // Which speed E_W uses (both are recorded). The normal one by default: with the full relative
-  // speed, the re-contacts of balls sliding along a wall or a fin ("chatter") count their sliding
-  // speed as impact speed and dominate E_W (docs/physics.md, "E_W: which speed Eq. 10 counts").
-  ImpactSpeed impact_speed = ImpactSpeed::normal;
+  // Which speed E_W uses (all are recorded). The full relative speed once per collision by
+  // default: the paper's wording, converged in the time step and insensitive to its rule, and
+  // the definition that reproduces most of the paper's findings (docs/physics.md, "E_W: which
+  // speed Eq. 10 counts").
+  ImpactSpeed impact_speed = ImpactSpeed::full_once;
   // "full_once"'s rule (stability.h, collision_times): a re-contact within the hold time of a
   // parting, or an onset at a normal approach speed below the threshold, is not a new collision.
   // < 0: derived from the scene's contact duration.

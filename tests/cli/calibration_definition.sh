@@ -35,7 +35,7 @@ import json, math, sys
 c = json.load(open(sys.argv[1]))
 bad = []
 d = c["ew_definition"]
-want = {"contact": {"model": "voigt", "damping": 1.0}, "run": {"impact_speed": "normal"},
+want = {"contact": {"model": "voigt", "damping": 1.0}, "run": {"impact_speed": "full_once", "collision_hold_time": "auto", "collision_min_normal_speed": "auto"},
         "balls": {"friction": 0.8, "density": 3452.0, "youngs_modulus": 5e7, "poisson_ratio": 0.23},
         "wall": {"friction": 0.8, "youngs_modulus": 5e7, "poisson_ratio": 0.23},
         "powder": {"initial_d50": [4e-5, 4e-5], "limit_ratio": 0.135}}
@@ -102,7 +102,7 @@ check "a matching study passes the check ($(head -3 "$work/log"))" "! grep -q 'a
 declare -A change=(
   [contact_model]='d["contact"] = {"model": "hertz-mindlin"}|/contact/model: study "hertz-mindlin", calibration "voigt"'
   [damping]='d["contact"] = {"model": "voigt", "damping": {"damping_ratio": 0.5}}|/contact/damping: study 0.5, calibration 1.0'
-  [impact_speed]='d["run"]["impact_speed"] = "full"|/run/impact_speed: study "full", calibration "normal"'
+  [impact_speed]='d["run"]["impact_speed"] = "full"|/run/impact_speed: study "full", calibration "full_once"'
   [ball_friction]='d["balls"]["friction"] = 0.5|/balls/friction: study 0.5, calibration 0.8'
   [wall_friction]='d["wall"]["friction"] = 0.3|/wall/friction: study 0.3, calibration 0.8'
   [density]='d["balls"]["density"] = 7800|/balls/density: study 7800.0, calibration 3452.0'
@@ -164,7 +164,7 @@ PY
   --runs "$work/runs" > "$work/p" 2>&1
 rc=$?
 check "predict refuses a scene of another E_W before its DEM (exit $rc)" \
-  "[[ $rc -eq 2 ]] && grep -q '/run/impact_speed: scene \"full\", calibration \"normal\"' '$work/p' && [[ ! -e $work/runs ]]"
+  "[[ $rc -eq 2 ]] && grep -q '/run/impact_speed: scene \"full\", calibration \"full_once\"' '$work/p' && [[ ! -e $work/runs ]]"
 "$millopt" predict --calibration "$cal" --scene "$work/scene-friction.json" --initial-d50 40e-6 --target-d50 10e-6 \
   --runs "$work/runs" --allow-calibration-mismatch > "$work/p" 2>&1
 rc=$?

@@ -16,7 +16,8 @@ fail() { echo "FAIL: $*"; exit 1; }
 grep -qi nan "$work/full/evaluations.csv" && fail "NaN in evaluations.csv"
 [[ $(grep -c '^[0-9]*,ok,' "$work/full/evaluations.csv") -eq 4 ]] || fail "not every point ok"
 # Every E_W definition and the normal dissipation, in the journal and evaluations.csv, whatever
-# the study's (normal here): full_once counts a subset of the onsets the full reading counts.
+# the study's (full_once here, the default): full_once counts a subset of the onsets the full
+# reading counts.
 python3 - "$work/full" <<'PY' || fail "the E_W definitions in the journal or evaluations.csv"
 import csv, json, sys
 d = sys.argv[1]
@@ -26,7 +27,7 @@ assert len(records) == 4, len(records)
 for r in records:
     n, f, o, q = (r[k] for k in ("specific_impact_energy_normal", "specific_impact_energy_full",
                                  "specific_impact_energy_full_once", "specific_dissipation_normal"))
-    assert r["specific_impact_energy"] == n, ("the study's reading is the normal one", r["index"])
+    assert r["specific_impact_energy"] == o, ("the study's reading is the full_once one", r["index"])
     assert 0 < n <= f and 0 < o <= f and q > 0, (r["index"], n, f, o, q)
     for k in ("specific_impact_energy_full_once", "specific_dissipation_normal"):
         assert r[k + "_stderr"] > 0, (r["index"], k)
@@ -126,9 +127,14 @@ grep -q 'no grinding prediction: E_W = ' "$work/outside/report.md" || fail "the 
 # Reports of the shipped optimisation and convergence runs.
 cp -r "$results/quickstart" "$work/opt"
 "$millopt" report "$work/opt" > /dev/null || fail "optimisation report exited $?"
-# Its journal predates the full_once reading: the report's reranking under it asks for new runs.
-grep -q 'E_W with the full_once impact speed (the study used the normal one) .*needs new runs' "$work/opt/report.md" ||
-  fail "the optimisation report does not say that the full_once reranking needs new runs: $(grep -o 'E_W with the full_once[^|]*|[^|]*|[^|]*' "$work/opt/report.md")"
+# Its journal holds every reading: the report reranks under the normal one from the records.
+grep -q '^| E_W with the normal impact speed (the study used the full_once one) | #[0-9]* | [0-9]* |' "$work/opt/report.md" ||
+  fail "the optimisation report does not rerank under the normal E_W: $(grep -o 'E_W with the normal[^|]*|[^|]*|[^|]*' "$work/opt/report.md")"
+# A journal from before the full_once reading (the 60 L run, normal): its reranking under it asks for new runs.
+cp -r "$results/optimize/paper-60L-tumbling" "$work/old"
+"$millopt" report "$work/old" > /dev/null || fail "report of the older optimisation exited $?"
+grep -q 'E_W with the full_once impact speed (the study used the normal one) .*needs new runs' "$work/old/report.md" ||
+  fail "the older optimisation's report does not say that the full_once reranking needs new runs: $(grep -o 'E_W with the full_once[^|]*|[^|]*|[^|]*' "$work/old/report.md")"
 for fig in history ew_vs_fill ew_vs_speed_fraction time_vs_energy grinding_curves; do
   [[ -s $work/opt/figures/$fig.png ]] || fail "optimisation figure $fig.png missing"
 done

@@ -76,8 +76,8 @@ TEST(ImpactEnergy, SpecificImpactEnergyIsTheImpactEnergyPerPowderMassAndTime) {
   EXPECT_NEAR(a.sampled_time, 2 * 0.5 * s.revolution_period(), 2 * s.run.time_step);
   EXPECT_NEAR(a.specific_impact_energy.mean / (a.impact_energy / (s.powder_mass * a.sampled_time)), 1.0, 1e-12);
   double by_kind = 0;
-  for (double e : a.totals.energy_normal) by_kind += e;
-  EXPECT_NEAR(a.impact_energy / by_kind, 1.0, 1e-12) << "the normal speed by default";
+  for (double e : a.totals.energy(ImpactSpeed::full_once)) by_kind += e;
+  EXPECT_NEAR(a.impact_energy / by_kind, 1.0, 1e-12) << "the full speed once a collision by default";
   s.powder_mass *= 2;
   const MillResult b = run_mill(s);
   EXPECT_EQ(b.totals.total_collisions(), a.totals.total_collisions()) << "the same run";
