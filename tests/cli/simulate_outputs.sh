@@ -37,7 +37,7 @@ W, T = 0.05, s['sampled_time']
 expect(s['impact_energy_total'] > 0, 'impact energy %g > 0' % s['impact_energy_total'])
 expect(close(s['specific_impact_energy'], s['impact_energy_total'] / (W * T), 1e-9),
        'E_W %g = impact energy / (W T) = %g' % (s['specific_impact_energy'], s['impact_energy_total'] / (W * T)))
-expect(close(s['specific_impact_energy'], s['specific_impact_energy_normal'], 1e-12), 'E_W with the normal speed by default')
+expect(close(s['specific_impact_energy'], s['specific_impact_energy_full_once'], 1e-12), 'E_W with the full speed once a collision by default')
 expect(s['specific_impact_energy_full'] >= s['specific_impact_energy_normal'], 'full relative speed >= its normal part')
 expect(close(sum(s['impact_energy_by_kind'].values()), s['impact_energy_total'], 1e-9), 'energy by kind sums to the total')
 expect(close(sum(b['energy'] for b in s['collision_energy_spectrum']), s['impact_energy_total'], 1e-9), 'spectrum energy sums to the total')
@@ -45,7 +45,9 @@ n = s['collisions_total']
 expect(n > 0, 'collisions %d > 0' % n)
 expect(sum(s['collisions'].values()) == n, 'collisions by kind sum to the total')
 expect(sum(b['collisions'] for b in s['batches']) == n, 'collisions of the batches sum to the total')
-expect(sum(b['collisions'] for b in s['collision_energy_spectrum']) == n, 'spectrum counts sum to the total')
+counted = s['collision_rule']['collisions_counted'] if s['impact_speed'] == 'full_once' else n
+expect(s['impact_speed'] != 'full_once' or 0 < counted < n, 'full_once counts some onsets as new collisions, not all (%d of %d)' % (counted, n))
+expect(sum(b['collisions'] for b in s['collision_energy_spectrum']) == counted, 'spectrum counts sum to the collisions E_W counts')
 expect(close(s['collision_rate_total'], n / T, 1e-9), 'collision rate = collisions / sampled time')
 # Sampled time: 2 revolutions at 0.8 N_c, N_c = (60 / pi) sqrt(g / (2 D)) rpm (Eq. 11), to a step.
 period = 60 / (0.8 * 60 / math.pi * math.sqrt(9.80665 / (2 * 0.08)))

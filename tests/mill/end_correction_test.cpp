@@ -74,6 +74,11 @@ TEST(EndCorrection, SmoothPotSliceWithEndPlatesComesCloserToTheWholePot) {
   full.powder_mass = 0.6;
   full.balls.friction = full.wall.friction = 0.3;
   full.run.threads = 2;
+  // The normal E_W, for which the end plates' share was measured. With full_once (the default) the
+  // sliding on this smooth shell dominates E_W (16.8 against 1.0 J/(kg s)): the periodic slice was
+  // then -0.3 % from the whole pot and the corrected one +2.9 % (one run, 2026-12-18), so neither
+  // test below would hold, nor is there an end effect to correct.
+  full.run.impact_speed = ImpactSpeed::normal;
   const MillResult whole = run_mill(full);
   MillScene sliced = full;
   sliced.run.periodic_slice = 0.08;
