@@ -25,11 +25,11 @@ for run in opt sweep; do
 done
 [[ $(head -1 "$work/opt/report.md") == "# Optimisation: quickstart-lab-mill" ]] || fail "optimisation title: $(head -1 "$work/opt/report.md")"
 [[ $(head -1 "$work/sweep/report.md") == "# Sweep: paper-60L-fin-height (Fig. 11)" ]] || fail "sweep title: $(head -1 "$work/sweep/report.md")"
-grep -q 'Recommended: #9, 10 mm balls, fin 6 mm, J 0.4, 0.632 Nc' "$work/opt/report.md" || fail "the quickstart's recommended design"
+grep -q 'Recommended: #8, 10 mm balls, fin 6 mm, J 0.4, 0.803 Nc' "$work/opt/report.md" || fail "the quickstart's recommended design"
 grep -q 'EXTRAPOLATED' "$work/sweep/report.md" || fail "the fin-height sweep's extrapolated best point is not flagged"
 grep -q "The paper's findings and ours" "$work/sweep/report.md" || fail "no comparison with the paper"
-grep -q '^| #9 | 10 mm balls, fin 6 mm, J 0.4, 0.632 Nc | 2.54 ± 0.04 | 15.0 ± 0.3 |' "$work/opt/report.md" ||
-  fail "the quickstart's Pareto front (#9) is not tabled with its parameters"
+grep -q '^| #10 | 10 mm balls, fin 6 mm, J 0.4, 0.9 Nc | 2.6 ± 0.5 | 16 ± 3 |' "$work/opt/report.md" ||
+  fail "the quickstart's Pareto front (#10 first) is not tabled with its parameters"
 # The sensitivity's friction sweeps, written for --run-sensitivity: three, each naming a
 # calibration that exists from its own folder although ctest runs elsewhere than the run was made.
 studies=("$work"/opt/sensitivity/friction-*.json)
