@@ -269,7 +269,7 @@ void add_spectra(ReportDocument& doc, Figures& fig, const Records& chosen) {
   if (with.empty()) return;
   doc.heading("Collision-energy spectra");
   doc.figure(fig.draw("spectra", spectra(with, names)),
-             "Collisions per second by impact energy (4 bins per decade; the impact speed of the study's run.impact_speed, normal unless it says full or full_once)");
+             "Collisions per second by impact energy (4 bins per decade; the impact speed the study's run.impact_speed names, full_once by default, counting its collisions)");
 }
 
 enum class Calibration { illustrative, measured, not_used };

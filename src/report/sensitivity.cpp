@@ -66,7 +66,7 @@ std::string impact_speed_of(const SummaryInput& in) {
   for (const char* key : {"scene_at_start_point", "scene_at_first_point"})
     if (r.contains(key) && r[key].contains("run") && r[key]["run"].contains("impact_speed"))
       return r[key]["run"]["impact_speed"].get<std::string>();
-  return "normal";
+  return "normal";  // a resolved study from before the key was written: normal was the only reading
 }
 
 }  // namespace
