@@ -56,7 +56,7 @@ class PotWalls {
   // screen_reach [m]: see above; 0 screens at every evaluation.
   PotWalls(const PotGeometry& pot, const PotMotion& motion, const dem::ContactParams& ball_wall, std::size_t balls,
            int threads, double screen_reach)
-      : pot_(pot), fin_prism_(fin_prism(pot.fins, pot.radius(), pot.periodic ? 1e9 : 0.5 * pot.length)),
+      : pot_(pot), fin_prism_(fin_prism(pot.fins, pot.radius(), fin_half_length(pot))),
         motion_(motion), params_(ball_wall), screen_reach_(screen_reach), screen_(pot), power_(threads), near_(threads) {
     if (!(screen_reach >= 0.0) || !std::isfinite(screen_reach))
       throw std::invalid_argument("pot screen reach must be >= 0 and finite, in m");
@@ -300,7 +300,7 @@ class PotWalls {
     // can be touched.
     if constexpr (HasFins) {
       const double hw = 0.5 * pot_.fins.width;
-      const double fin_end = pot_.periodic ? 1e9 : half_length;  // a periodic slice's fins never end
+      const double fin_end = fin_half_length(pot_);
       const Vec3 lo(R - pot_.fins.height, -hw, -fin_end), hi(R + pot_.fins.width, hw, fin_end);
       const std::vector<double>&fin_cos = screen_.fin_cos(), &fin_sin = screen_.fin_sin();
       for (int k = 0; k < static_cast<int>(fin_cos.size()); ++k) {
@@ -323,6 +323,9 @@ class PotWalls {
     }
     return inside;
   }
+
+  // How far the fins reach either way along the axis [m]: a periodic slice's never end.
+  static double fin_half_length(const PotGeometry& pot) { return pot.periodic ? 1e9 : 0.5 * pot.length; }
 
   const PotGeometry pot_;
   const dem::RoundedPrism fin_prism_;  // a fin in its frame, for the profiles other than the box
