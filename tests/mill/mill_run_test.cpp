@@ -5,6 +5,7 @@
 #include <numbers>
 
 #include "mill/mill_run.h"
+#include "same_result.h"
 #include "scenes.h"
 
 namespace millopt::mill {
@@ -130,27 +131,8 @@ TEST(MillRun, SameSeedAndThreadsGiveIdenticalResults) {
 
 // Snapshots end engine calls where a run without them would not: they must change no number.
 // The same scene with and without snapshots (in the warm-up and the sampled window, off the
-// chunk boundaries), tumbling and rocking: E_W, power and every batch's figures bit for bit.
-void expect_same_batches(const MillResult& a, const MillResult& b) {
-  EXPECT_EQ(a.specific_impact_energy.mean, b.specific_impact_energy.mean);
-  EXPECT_EQ(a.specific_impact_energy.stderr_, b.specific_impact_energy.stderr_);
-  EXPECT_EQ(a.power.mean, b.power.mean);
-  EXPECT_EQ(a.swing_power.mean, b.swing_power.mean);
-  EXPECT_EQ(a.steps, b.steps);
-  ASSERT_EQ(a.batches.size(), b.batches.size());
-  for (std::size_t k = 0; k < a.batches.size(); ++k) {
-    const BatchRecord &x = a.batches[k], &y = b.batches[k];
-    EXPECT_EQ(x.specific_impact_energy, y.specific_impact_energy) << "batch " << k;
-    EXPECT_EQ(x.specific_impact_energy_normal, y.specific_impact_energy_normal) << "batch " << k;
-    EXPECT_EQ(x.specific_impact_energy_full_once, y.specific_impact_energy_full_once) << "batch " << k;
-    EXPECT_EQ(x.specific_dissipation_normal, y.specific_dissipation_normal) << "batch " << k;
-    EXPECT_EQ(x.power, y.power) << "batch " << k;
-    EXPECT_EQ(x.swing_power, y.swing_power) << "batch " << k;
-    EXPECT_EQ(x.collisions, y.collisions) << "batch " << k;
-    EXPECT_EQ(x.energy.energy_change, y.energy.energy_change) << "batch " << k;
-  }
-}
-
+// chunk boundaries), tumbling and rocking: every field of the result but the wall times, bit
+// for bit (same_result.h).
 TEST(MillRun, SnapshotsChangeNoResult) {
   MillScene s = testing::lab_scene(40, 0.8, true);
   s.run.settle_time = 0.1;
@@ -166,7 +148,7 @@ TEST(MillRun, SnapshotsChangeNoResult) {
     int taken = 0;
     const MillResult snapped = run_mill(scene, [&](const Snapshot&) { ++taken; });
     ASSERT_EQ(taken, 3);
-    expect_same_batches(plain, snapped);
+    testing::expect_same(plain, snapped, scene.rocking ? "rocking, with snapshots" : "tumbling, with snapshots");
   }
 }
 
